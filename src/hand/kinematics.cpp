@@ -686,7 +686,8 @@ bool solveTied(const Digit& d, double U, double V, double refS, double refN1,
   return found;
 }
 
-PlanarSolution solvePlanar(const Digit& d, double U, double V, double refS, double refN1) {
+PlanarSolution solvePlanar(const Digit& d, double U, double V, double refS, double refN1,
+                           bool nearestIfOut = true) {
   PlanarSolution sol;
   if (solveTied(d, U, V, refS, refN1, sol)) return sol;
 
@@ -701,6 +702,10 @@ PlanarSolution solvePlanar(const Digit& d, double U, double V, double refS, doub
     sol.t3 = t3;
     sol.criterion = crit;
     sol.errorMm = 0.0;
+    return sol;
+  }
+  if (!nearestIfOut) {
+    sol.errorMm = kInf;
     return sol;
   }
   constexpr int kNearestCells = 32;
@@ -725,10 +730,10 @@ double clampAngle(double a, double lo, double hi) {
   return toLo <= toHi ? lo : hi;
 }
 
-}  // namespace
-
-StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
-                     const glm::dvec3& targetMm) {
+// solveStrike, and with reachOnly the test alone: no search for the nearest posture where the
+// target is out of reach (that search is most of the cost of a miss).
+StrikeIk strike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
+                const glm::dvec3& targetMm, bool reachOnly) {
   assert(finger >= 0 && finger < kFingers);
   const Digit& d = layoutFor(hand).digit[finger];
   const Placement pl = placementOf(side, pose);
@@ -751,7 +756,7 @@ StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int
   auto across = [&](double yaw) { return q.x * std::cos(yaw) - q.y * std::sin(yaw); };
   auto tryYaw = [&](double yaw) {
     const double along = q.x * std::sin(yaw) + q.y * std::cos(yaw);
-    Candidate c{yaw, solvePlanar(d, along, -q.z, refS, refN1), 0.0};
+    Candidate c{yaw, solvePlanar(d, along, -q.z, refS, refN1, !reachOnly), 0.0};
     c.errorMm = std::hypot(across(yaw), c.p.errorMm);
     return c;
   };
@@ -761,15 +766,26 @@ StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int
   };
   // The plane pointing at the target, or away from it (a digit curled back past its base); the
   // second only where its distance out of the plane, a bound on its error, could still win.
-  Candidate best = tryYaw(clampAngle(toward, yawLo, yawHi));
+  constexpr double kReachMm = 0.1;
+  const double yaw0 = clampAngle(toward, yawLo, yawHi);
   const double backYaw = clampAngle(toward + kPi, yawLo, yawHi);
+  StrikeIk out;
+  if (reachOnly && std::abs(across(yaw0)) > kReachMm && std::abs(across(backYaw)) > kReachMm) {
+    out.errorMm = kInf;
+    return out;
+  }
+  Candidate best = tryYaw(yaw0);
   if ((best.errorMm > 1e-9 || best.p.criterion > 0.0) && backYaw != best.yaw &&
-      std::abs(across(backYaw)) <= best.errorMm + 1e-9) {
+      std::abs(across(backYaw)) <= best.errorMm + 1e-9 &&
+      (!reachOnly || std::abs(across(backYaw)) <= kReachMm)) {
     const Candidate back = tryYaw(backYaw);
     if (better(back, best)) best = back;
   }
+  if (reachOnly && best.errorMm > kReachMm) {
+    out.errorMm = kInf;
+    return out;
+  }
 
-  StrikeIk out;
   out.jointDeg[0] = d.spreadSign * (best.yaw - d.splayRad) / kDeg;
   out.jointDeg[1] = best.p.t1 / kDeg;
   out.jointDeg[2] = best.p.t2 / kDeg;
@@ -781,8 +797,20 @@ StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int
   HandPose solved = pose;
   solved.jointDeg[finger] = out.jointDeg;
   out.errorMm = glm::length(padPosition(hand, side, solved, finger) - targetMm);
-  out.reached = out.errorMm <= 0.1;
+  out.reached = out.errorMm <= kReachMm;
   return out;
+}
+
+}  // namespace
+
+StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
+                     const glm::dvec3& targetMm) {
+  return strike(hand, side, pose, finger, targetMm, false);
+}
+
+bool reachesStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
+                   const glm::dvec3& targetMm) {
+  return strike(hand, side, pose, finger, targetMm, true).reached;
 }
 
 double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,

@@ -94,6 +94,10 @@ struct StrikeIk {
 // the nearest pad position found, with reached = false.
 StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
                      const glm::dvec3& targetMm);
+// solveStrike(...).reached, without the search for the nearest posture when the target is out
+// of reach (the cheap test for searches over wrist positions).
+bool reachesStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
+                   const glm::dvec3& targetMm);
 
 // Shortest distance between the segments [p0, p1] and [q0, q1] (capsule tests).
 double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,

@@ -19,6 +19,9 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <optional>
+#include <cstdlib>
+#include <cstdio>
 
 #include "music/pitch.h"
 
@@ -64,6 +67,7 @@ struct Keyframe {
 
 struct Stroke {
   std::vector<Keyframe> keys;  // first and last have offset 0
+  std::vector<std::pair<double, double>> down;  // [touch, release] of each of its keys
 };
 
 // A hand's wrist path and the smooth signals the postures depend on.
@@ -114,6 +118,86 @@ std::string describe(const Piece& piece, int n) {
   return "note " + std::to_string(n) + " (" + spellPitch(x.pitch) + buf + ")";
 }
 
+// The smallest distance between the capsules of two fingers (negative where they overlap).
+// Segment pairs whose bounding spheres are more than `beyondMm` apart are not measured (the
+// result is then only known to exceed beyondMm).
+double capsuleGap(const FingerGeometry& a, const FingerGeometry& b,
+                  double beyondMm = std::numeric_limits<double>::infinity()) {
+  double gap = std::numeric_limits<double>::infinity();
+  for (int sa = 0; sa < 3; ++sa) {
+    const glm::dvec3 ca = 0.5 * (a.jointMm[sa] + a.jointMm[sa + 1]);
+    const double ra = 0.5 * glm::length(a.jointMm[sa + 1] - a.jointMm[sa]) + a.radiusMm[sa];
+    for (int sb = 0; sb < 3; ++sb) {
+      if (beyondMm < std::numeric_limits<double>::infinity()) {
+        const glm::dvec3 cb = 0.5 * (b.jointMm[sb] + b.jointMm[sb + 1]);
+        const double rb = 0.5 * glm::length(b.jointMm[sb + 1] - b.jointMm[sb]) + b.radiusMm[sb];
+        const double reach = ra + rb + beyondMm;
+        const glm::dvec3 dc = ca - cb;
+        if (glm::dot(dc, dc) > reach * reach) continue;
+      }
+      const double d = segmentDistance(a.jointMm[sa], a.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
+      gap = std::min(gap, d - a.radiusMm[sa] - b.radiusMm[sb]);
+    }
+  }
+  return gap;
+}
+
+// Whether finger f, posed as in p, leaves its neighbours room: each neighbour, turned half way
+// from its reference spread to its limit away from it, clears it (capsule to capsule). A finger cannot turn
+// sideways further than the fingers beside it make way.
+bool clearOfNeighbours(const HandModel& hand, Hand side, const HandPose& p, int f) {
+  for (int n : {f - 1, f + 1}) {
+    if (n < 0 || n >= kFingers) continue;
+    double best = -std::numeric_limits<double>::infinity();
+    for (double lim : {hand.jointLimits[n][0].minDeg, hand.jointLimits[n][0].maxDeg}) {
+      HandPose q = p;
+      q.jointDeg[n][0] = 0.5 * (lim + hand.refPostureDeg[n][0]);
+      const HandGeometry g = forwardKinematics(hand, side, q);
+      best = std::max(best, capsuleGap(g.fingers[f], g.fingers[n]));
+    }
+    if (best < 0.0) return false;
+  }
+  return true;
+}
+
+// Where a key can be pressed from pose p: the reachable point of the key's surface (a little
+// inside its edges, pressed pressFraction or at least `shallowest` of the travel) nearest to
+// `cur`, among the nearest `tries` candidates, or none. Used for a strike point out of reach
+// (another point of the same key) and for a held key as the hand moves on (the pad slides).
+std::optional<glm::dvec3> holdPoint(const HandModel& hand, Hand side, const HandPose& p, int f,
+                                    const KeyGeometry& key, const glm::dvec3& cur,
+                                    const KeyboardConfig& kc, const MotionConfig& cfg,
+                                    double shallowest, int tries) {
+  struct Cand {
+    double cost;
+    glm::dvec3 at;
+  };
+  std::vector<Cand> cands;
+  constexpr double kEdgeMm = 1.5;
+  for (double press : {cfg.pressFraction, shallowest}) {
+    for (int iy = -5; iy <= 3; ++iy) {
+      const double y = std::clamp(cur.y + 8.0 * iy, key.depthFrontMm + kEdgeMm, key.depthBackMm - kEdgeMm);
+      const bool narrow = key.black || y > key.wideDepthBackMm;
+      const double xl = (narrow ? key.narrowLeftMm : key.lateralMm - kc.whiteKeyPitchMm / 2) + kEdgeMm;
+      const double xr = (narrow ? key.narrowRightMm : key.lateralMm + kc.whiteKeyPitchMm / 2) - kEdgeMm;
+      if (xl > xr) continue;
+      for (int ix = -3; ix <= 3; ++ix) {
+        const glm::dvec3 at(std::clamp(cur.x + 2.5 * ix, xl, xr), y, key.topZMm - press * key.travelMm);
+        cands.push_back({glm::length(at - cur), at});
+      }
+    }
+  }
+  std::sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.cost < b.cost; });
+  // The nearest few only: the pad slides a little on its key, it does not wander over it.
+  int tried = 0;
+  for (const Cand& c : cands) {
+    if (c.cost < 1e-9) continue;  // the current target, known not to reach
+    if (++tried > tries) break;
+    if (reachesStrike(hand, side, p, f, c.at)) return c.at;
+  }
+  return std::nullopt;
+}
+
 // --- the hand -----------------------------------------------------------------------------------
 void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const Keyboard& kb,
               const HandModel& hand, const MotionConfig& cfg, Motion& out) {
@@ -152,7 +236,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double sgnDir = dir == 0 ? towardThumb : -towardThumb;
         double lo = 0.0, hi = 120.0;
         auto reaches = [&](double d) {
-          return solveStrike(hand, side, p, f, refPad[f] + glm::dvec3(sgnDir * d, 0.0, -cfg.reachProbeDownMm)).reached;
+          const StrikeIk ik = solveStrike(hand, side, p, f, refPad[f] + glm::dvec3(sgnDir * d, 0.0, -cfg.reachProbeDownMm));
+          if (!ik.reached) return false;
+          HandPose q = p;
+          q.jointDeg[f] = ik.jointDeg;
+          return clearOfNeighbours(hand, side, q, f);
         };
         if (!reaches(0.0)) hi = 0.0;
         for (int it = 0; it < 10 && hi > 0.0; ++it) {
@@ -214,7 +302,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
 
   // Front-back, strike points, then lateral, then height.
   w.y = ContainedSpline(earlyRelease(depthConstraints(piece, fing, side, kb, cfg.depth, padForward), cfg));
-  const std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward);
+  std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward);
   std::vector<double> strikeX(piece.notes.size(), 0.0);
   for (int i : notes) strikeX[i] = sp[i].xMm;
   const std::vector<IntervalConstraint> lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
@@ -247,20 +335,44 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       auto reaches = [&](double x) {
         p.rootMm = glm::dvec3(x, w.y.value(on), zProbe);
         for (std::size_t k = 0; k < cn.size(); ++k) {
-          if (!solveStrike(hand, side, p, fing[cn[k]] - 1, targets[k]).reached) return false;
+          if (!reachesStrike(hand, side, p, fing[cn[k]] - 1, targets[k])) return false;
         }
         return true;
       };
+      // A wide chord: the thumb strikes nearer the front of its key (a stretched thumb swings
+      // back toward the player), then the other fingers too, a little and then more.
+      const std::vector<glm::dvec3> ideal = targets;
+      auto shiftTargets = [&](int variant) {
+        for (std::size_t k = 0; k < cn.size(); ++k) {
+          const KeyGeometry& key = kb.key(piece.notes[cn[k]].pitch);
+          const double front = key.depthFrontMm + (key.black ? 4.0 : 8.0);
+          double y = ideal[k].y;
+          if (fing[cn[k]] == 1) y = std::min(y, front);
+          else if (variant >= 2) y = std::max(std::min(y, front), y - 15.0 * (variant - 1));
+          targets[k].y = y;
+        }
+      };
       double xf = 0.0;
       bool found = false;
-      for (int k = 0; k <= 12 && !found; ++k) {
-        for (double sgnK : {1.0, -1.0}) {
-          if (reaches(x0 + sgnK * 5.0 * k)) {
-            xf = x0 + sgnK * 5.0 * k;
-            found = true;
-            break;
+      for (int variant = 0; variant <= 3 && !found; ++variant) {
+        if (variant > 0) {
+          const std::vector<glm::dvec3> before = targets;
+          shiftTargets(variant);
+          if (targets == before) continue;  // nothing to move (no thumb, keys' fronts reached)
+        }
+        for (int k = 0; k <= 12 && !found; ++k) {
+          for (double sgnK : {1.0, -1.0}) {
+            if (k == 0 && sgnK < 0) continue;
+            if (reaches(x0 + sgnK * 5.0 * k)) {
+              xf = x0 + sgnK * 5.0 * k;
+              found = true;
+              break;
+            }
           }
         }
+      }
+      if (found) {
+        for (std::size_t k = 0; k < cn.size(); ++k) sp[cn[k]].yMm = targets[k].y;
       }
       if (!found) continue;  // beyond the hand: the reach model's ranges stand, and say so
       double loBad = xf - 100.0, loGood = xf, hiGood = xf, hiBad = xf + 100.0;
@@ -303,7 +415,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       p.rollDeg = -w.roll(n.onsetSec);
       auto reaches = [&](double z) {
         p.rootMm.z = z;
-        return solveStrike(hand, side, p, f, target).reached;
+        return reachesStrike(hand, side, p, f, target);
       };
       double lo = target.z - refPad[f].z - 40.0, hi = target.z - refPad[f].z + 80.0;
       double high;
@@ -373,16 +485,12 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
                                                 : std::numeric_limits<double>::infinity();
       // The same finger plays again: release in time to come back up over the key.
       if (nextOn < std::numeric_limits<double>::infinity()) off = std::min(off, std::max(on + minPress, nextOn - cfg.repeatLiftSec));
-      const bool chainNext = nextOn - off < cfg.releaseSec + cfg.leadSec;
-      const double start = chained ? s.keys.back().t : std::max(on - cfg.leadSec, freeFrom);
-      const double approach = on - std::min(0.03, std::max(0.0, on - start) * 0.4);
-      // Back in the following posture after the release (or on to the next note of the stroke).
-      const double end = chainNext ? nextOn : off + cfg.releaseSec;
-      const double lift = off + std::min(0.03, (end - off) * 0.4);
-      const glm::dvec3 pressed(sp[i].xMm, sp[i].yMm, key.topZMm - cfg.pressFraction * key.travelMm);
-      const glm::dvec3 above(sp[i].xMm, sp[i].yMm, key.topZMm + cfg.strikeLiftMm);
-
-      auto solve = [&](double t, const glm::dvec3& target, double& err) {
+      // While the key is held the hand may move on (toward the next notes): the pad keeps the
+      // key at the strike point while it reaches it, else slides to the nearest point of the
+      // key's surface it reaches (pressed at least holdPressFraction); where it reaches none the
+      // key is let go at the last moment it still held it, as a pianist does (the pedal or the
+      // ear holds the sound) rather than dragging a pressed pad onto other keys.
+      auto solveAt = [&](double t, const glm::dvec3& target, double& err) {
         const HandPose p = poseAt(w, t, hand);
         const StrikeIk ik = solveStrike(hand, side, p, f, target);
         err = ik.errorMm;
@@ -391,6 +499,93 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         for (int j = 0; j < kJoints; ++j) kf.offset[j] = ik.jointDeg[j] - p.jointDeg[f][j];
         return kf;
       };
+      glm::dvec3 pressed(sp[i].xMm, sp[i].yMm, key.topZMm - cfg.pressFraction * key.travelMm);
+      // A strike point out of reach from where the hand is: another point of the key that the
+      // finger reaches, pressed at least strikePressFraction; else the note is struck as well as
+      // it can be (the check reports it) and let go at once rather than held in a wrong place.
+      bool reachedOn = reachesStrike(hand, side, poseAt(w, on, hand), f, pressed);
+      if (!reachedOn) {
+        if (const auto other = holdPoint(hand, side, poseAt(w, on, hand), f, key, pressed, kb.config(), cfg,
+                                         cfg.strikePressFraction, cfg.strikeMoveTries)) {
+          pressed = *other;
+          reachedOn = true;
+        }
+      }
+      if (!reachedOn) off = std::max(on + minPress, std::min(off, on + 2 * minPress));
+      std::vector<std::pair<double, glm::dvec3>> holdAt;  // (from time, target), in time order
+      holdAt.push_back({on, pressed});
+      // The held posture is solved again every holdStepSec, and sooner where the wrist has moved
+      // holdMoveMm since the last solution; these solutions are the stroke's hold keyframes.
+      std::vector<Keyframe> holdKeys;
+      {
+        constexpr double kReachedMm = 0.1;  // as StrikeIk::reached
+        auto wristAt = [&](double t) { return glm::dvec3(w.x.value(t), w.y.value(t), w.z.value(t)); };
+        auto holds = [&](double t, const glm::dvec3& target) {
+          return reachesStrike(hand, side, poseAt(w, t, hand), f, target);
+        };
+        double lastT = on;
+        glm::dvec3 last = wristAt(on);
+        // The last check is at the end of the hold (the hand often sets off in its last moments).
+        const double holdEnd = off - cfg.keyDownSec;
+        for (double step = on + 0.01; reachedOn && step < holdEnd + 0.01 - 1e-9; step += 0.01) {
+          const double t = std::min(step, holdEnd);
+          const bool endCheck = t >= holdEnd - 1e-9;
+          const glm::dvec3 now = wristAt(t);
+          if (!endCheck && t - lastT < cfg.holdStepSec && glm::length(now - last) < cfg.holdMoveMm) continue;
+          if (endCheck && t - lastT < 0.002) break;
+          const glm::dvec3 cur = holdAt.back().second;
+          double e = 0.0;
+          Keyframe kf = solveAt(t, cur, e);
+          if (e <= kReachedMm) {
+            holdKeys.push_back(kf);
+            lastT = t;
+            last = now;
+            continue;
+          }
+          // The first moment it no longer holds, to a few milliseconds.
+          double lo = lastT, hi = t;
+          while (hi - lo > 0.004) {
+            const double mid = 0.5 * (lo + hi);
+            (holds(mid, cur) ? lo : hi) = mid;
+          }
+          const std::optional<glm::dvec3> slid =
+              holdPoint(hand, side, poseAt(w, hi, hand), f, key, cur, kb.config(), cfg,
+                        cfg.holdPressFraction, cfg.holdSlideTries);
+          if (slid) {
+            holdAt.push_back({hi, *slid});
+            holdKeys.push_back(solveAt(hi, *slid, e));
+            lastT = hi;
+            last = wristAt(hi);
+            continue;
+          }
+          const double letGoAt = std::max(on + minPress, lo);
+          if (letGoAt < off) {
+            off = letGoAt;
+            ++out.heldReleasedEarly;
+          }
+          break;
+        }
+      }
+      auto heldTarget = [&](double t) {
+        auto it = std::upper_bound(holdAt.begin(), holdAt.end(), t,
+                                   [](double x, const auto& h) { return x < h.first; });
+        return it == holdAt.begin() ? pressed : std::prev(it)->second;
+      };
+      const bool chainNext = nextOn - off < cfg.releaseSec + cfg.leadSec;
+      const double start = chained ? s.keys.back().t : std::max(on - cfg.leadSec, freeFrom);
+      const double approach = on - std::min(0.03, std::max(0.0, on - start) * 0.4);
+      // Back in the following posture after the release (or on to the next note of the stroke).
+      const double end = chainNext ? nextOn : off + cfg.releaseSec;
+      const double lift = off + std::min(0.03, (end - off) * 0.4);
+      // Over the key, clear of the black keys' tops where the strike point lies among them, so
+      // that a pad coming down between two black keys does not dip into one on its way.
+      auto over = [&](const glm::dvec3& at) {
+        const bool amongBlacks = at.y >= kb.config().blackFrontMm - 10.0;
+        return glm::dvec3(at.x, at.y, std::max(key.topZMm, amongBlacks ? kb.config().blackHeightMm : 0.0) + cfg.strikeLiftMm);
+      };
+      const glm::dvec3 above = over(pressed);
+
+      const auto& solve = solveAt;
       if (!chained) {
         s = Stroke{};
         Keyframe k0;
@@ -414,26 +609,15 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const double touchOn = on - std::min(cfg.keyDownSec, 0.3 * (on - std::max(start, approach)));
       if (touchOn > start + 1e-9 && touchOn < on - 1e-9) push(solve(touchOn, touch, err), false);
       push(solve(on, pressed, errOn), true);
-      // While the key is held the posture is solved again every holdStepSec, and sooner where
-      // the wrist has moved holdMoveMm since the last solution (the hand sets off for the next
-      // notes while this finger keeps its key).
-      {
-        double lastT = on;
-        glm::dvec3 last(w.x.value(on), w.y.value(on), w.z.value(on));
-        for (double t = on + 0.01; t < off - cfg.keyDownSec - 0.005; t += 0.01) {
-          const glm::dvec3 now(w.x.value(t), w.y.value(t), w.z.value(t));
-          if (t - lastT >= cfg.holdStepSec || glm::length(now - last) >= cfg.holdMoveMm) {
-            push(solve(t, pressed, err), false);
-            lastT = t;
-            last = now;
-          }
-        }
-      }
+      for (const Keyframe& kf : holdKeys) push(kf, false);
       // Pressed until just before the release, and at the key top at the release.
       const double pressedUntil = std::max(on + 0.5 * (off - on), off - cfg.keyDownSec);
-      if (pressedUntil > s.keys.back().t + 1e-9) push(solve(pressedUntil, pressed, err), false);
-      if (off > s.keys.back().t + 1e-9 && off < lift - 1e-9) push(solve(off, touch, err), false);
-      if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, above, err), false);
+      const glm::dvec3 lastHeld = heldTarget(pressedUntil);
+      if (pressedUntil > s.keys.back().t + 1e-9) push(solve(pressedUntil, lastHeld, err), false);
+      const glm::dvec3 letGo(lastHeld.x, lastHeld.y, key.topZMm + 0.3);
+      if (off > s.keys.back().t + 1e-9 && off < lift - 1e-9) push(solve(off, letGo, err), false);
+      if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, over(lastHeld), err), false);
+      s.down.push_back({std::min(touchOn, on), off});
       chained = chainNext;
       if (!chained) {
         Keyframe k1;
@@ -465,6 +649,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   // Pad height gained per radian of knuckle extension (a little less than the finger's length,
   // so that one step lifts at least as much as needed).
   constexpr double kLiftLeverMm = 45.0;
+  // Sideways movement of the nearest point of a finger per radian of spread.
+  constexpr double kCollisionLeverMm = 30.0;
   const std::size_t nf = out.frameTimes.size();
   hm.frames.assign(nf, {});
   std::array<std::size_t, kFingers> cursor{};
@@ -472,13 +658,22 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     const double t = out.frameTimes[fi];
     HandPose p = poseAt(w, t, hand);
     std::array<double, kFingers> liftWeight{};
+    // How free each finger is to make way for a neighbour: 1 when following; inside a stroke 0
+    // while its key is down, rising smoothly to 1 over collisionFreeSec before and after.
+    std::array<double, kFingers> freedom{};
     for (int f = 0; f < kFingers; ++f) {
       liftWeight[f] = 1.0;
+      freedom[f] = 1.0;
       std::vector<Stroke>& st = strokes[f];
       std::size_t& c = cursor[f];
       while (c < st.size() && st[c].keys.back().t <= t) ++c;
       if (c == st.size() || st[c].keys.front().t > t) continue;  // following posture
       const std::vector<Keyframe>& ks = st[c].keys;
+      {
+        double gap = std::numeric_limits<double>::infinity();
+        for (const auto& [d0, d1] : st[c].down) gap = std::min(gap, t < d0 ? d0 - t : (t > d1 ? t - d1 : 0.0));
+        freedom[f] = ease(gap / cfg.collisionFreeSec);
+      }
       std::size_t j = 1;
       while (j + 1 < ks.size() && ks[j].t <= t) ++j;
       const Keyframe& a = ks[j - 1];
@@ -532,6 +727,39 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (lift <= 0.0) continue;
       p.jointDeg[f][1] -= liftWeight[f] * lift / kLiftLeverMm * (180.0 / M_PI);
     }
+    // Neighbouring fingers keep apart: where two capsules come closer than collisionMarginMm,
+    // both turn their spread away, each by its freedom (a smooth function of the overlap and of
+    // the time to its own key's press, so that the motion stays continuous); a finger whose key
+    // is down keeps its course.
+    for (int pass = 0; pass < 2; ++pass) {
+      const HandGeometry g = forwardKinematics(hand, side, p);
+      std::array<double, kFingers> turnBy{};
+      bool any = false;
+      for (int a = 0; a + 1 < kFingers; ++a) {
+        const int b = a + 1;
+        const double wa = freedom[a], wb = freedom[b];
+        if (wa + wb <= 0.0) continue;
+        constexpr double kSoft = 1.0;
+        const double gap = capsuleGap(g.fingers[a], g.fingers[b], cfg.collisionMarginMm + kSoft);
+        const double short_ = cfg.collisionMarginMm - gap;
+        const double need = short_ >= kSoft ? short_ : (short_ > -kSoft ? (short_ + kSoft) * (short_ + kSoft) / (4 * kSoft) : 0.0);
+        if (need <= 0.0) continue;
+        // Each turns away from the other: a toward the thumb side, b toward the little finger
+        // (spread is positive away from the middle finger, and toward the thumb for the middle
+        // finger itself). A fixed lever keeps the turn a smooth function of the overlap.
+        const double awayA = a <= 2 ? 1.0 : -1.0, awayB = b <= 2 ? -1.0 : 1.0;
+        for (int q : {a, b}) {
+          const double wq = q == a ? wa : wb;
+          if (wq <= 0.0) continue;
+          const double share = wq / std::max(1.0, wa + wb);
+          const double turn = std::min(cfg.collisionTurnMaxDeg, share * need / kCollisionLeverMm * (180.0 / M_PI));
+          turnBy[q] += (q == a ? awayA : awayB) * turn;
+          any = true;
+        }
+      }
+      if (!any) break;
+      for (int q = 0; q < kFingers; ++q) p.jointDeg[q][0] += turnBy[q];
+    }
     // Following postures move with the mean spread while a stroke's offsets were solved against
     // the posture at its keyframes: keep the sum inside the joint ranges.
     for (int f = 0; f < kFingers; ++f) {
@@ -544,14 +772,50 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   }
 }
 
+
 }  // namespace
 
+// A finger turned toward its neighbour by the full clinical range would run into the
+// neighbour's knuckle, which no turn of the neighbour avoids.
+
+HandModel withCollisionFreeSpreads(const HandModel& hand) {
+  HandModel m = hand;
+  constexpr double kStepDeg = 0.5, kGapMm = 0.3;
+  for (int f = 1; f < kFingers; ++f) {
+    const JointRange r = hand.jointLimits[f][0];
+    for (double dir : {-1.0, 1.0}) {
+      double ok = hand.refPostureDeg[f][0];
+      for (double a = ok + dir * kStepDeg; a >= r.minDeg - 1e-9 && a <= r.maxDeg + 1e-9; a += dir * kStepDeg) {
+        bool clear = true;
+        for (int n : {f - 1, f + 1}) {
+          if (n < 1 || n >= kFingers) continue;
+          double best = -std::numeric_limits<double>::infinity();
+          for (double lim : {hand.jointLimits[n][0].minDeg, hand.jointLimits[n][0].maxDeg}) {
+            HandPose p;
+            p.jointDeg = hand.refPostureDeg;
+            p.jointDeg[f][0] = a;
+            p.jointDeg[n][0] = lim;
+            const HandGeometry g = forwardKinematics(hand, Hand::Right, p);
+            best = std::max(best, capsuleGap(g.fingers[f], g.fingers[n]));
+          }
+          if (best < kGapMm) clear = false;
+        }
+        if (!clear) break;
+        ok = a;
+      }
+      (dir < 0 ? m.jointLimits[f][0].minDeg : m.jointLimits[f][0].maxDeg) = ok;
+    }
+  }
+  return m;
+}
+
 Motion planMotion(const Piece& piece, std::span<const int> fingers, const Keyboard& keyboard,
-                  const HandModel& hand, const MotionConfig& config) {
+                  const HandModel& modelHand, const MotionConfig& config) {
+  const HandModel hand = withCollisionFreeSpreads(modelHand);
   assert(fingers.size() == piece.notes.size());
   Motion m;
   m.fps = config.fps;
-  m.handModel = hand.name;
+  m.handModel = modelHand.name;
   m.strikes.assign(piece.notes.size(), {});
   double end = 0.0;
   for (const Note& n : piece.notes) end = std::max(end, n.offsetSec);

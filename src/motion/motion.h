@@ -54,11 +54,26 @@ struct MotionConfig {
   double holdMoveMm = 2.0;
   // The hand may leave a held note's range this long before the note's release.
   double handLeavesSec = 0.025;
+  // A held key is kept by sliding the pad on it, or let go early, where the hand moves on and
+  // the finger no longer reaches its strike point (checked at the hold keyframes, the moment
+  // found to 4 ms).
+  // A held key may be kept down this shallow (a share of its travel; the check counts a key as
+  // down from half its travel) where the hand has moved on.
+  double holdPressFraction = 0.65;
+  double strikePressFraction = 0.82;  // the same for a strike point moved on its key (check: 80 %)
+  int holdSlideTries = 12;   // nearest points of the key tried when the pad must slide
+  int strikeMoveTries = 40;  // ... and when the strike point is out of reach
   // The hand rolls toward the thumb by this much while the thumb plays (the wrist turns to let
   // the thumb pass under).
   double thumbRollDeg = 6.0;
   // Share of a striking finger's sideways turn that its following neighbours take (fingers 2-5).
   double spreadCoupling = 0.45;
+  // Following fingers turn their spread away from a neighbour closer than collisionMarginMm
+  // (capsule to capsule), by at most collisionTurnMaxDeg per step.
+  double collisionMarginMm = 1.5;
+  double collisionTurnMaxDeg = 15.0;
+  // A striking finger makes way too, except within this time of its key being down.
+  double collisionFreeSec = 0.02;
   DepthModel depth;
 };
 
@@ -83,11 +98,17 @@ struct Motion {
   HandMotion right, left;
   std::vector<NoteStrike> strikes;            // per note of the piece
   std::vector<std::string> notesOfConcern;    // notes the motion could not play as asked
+  int heldReleasedEarly = 0;  // held keys let go before their note-off because the hand moved on
 };
 
 // `fingers`: per note of the piece, 1..5 or 0 (not played).
 Motion planMotion(const Piece& piece, std::span<const int> fingers, const Keyboard& keyboard,
                   const HandModel& hand, const MotionConfig& config = {});
+
+// The hand the motion is planned with: `hand` with each finger's spread range (fingers 2-5)
+// narrowed to where it clears its neighbours' capsules, they turned away from it as far as they
+// go, all fingers in their reference flexion. The check measures against the model's own ranges.
+HandModel withCollisionFreeSpreads(const HandModel& hand);
 
 // The seed's posture for fingers that are not striking: with m the mean normalised spread of
 // the striking fingers (0..1 over their spread ranges; 0.5 when none strikes),

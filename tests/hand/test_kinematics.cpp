@@ -576,5 +576,33 @@ TEST(StrikeIk, UnreachableTargetsGiveTheNearestPad) {
   EXPECT_EQ(cases, 30);
 }
 
+// The cheap reach test answers as the full solver does, on targets made by forward kinematics
+// (reachable), nudged a little (at the edge) and thrown far off (out of reach).
+TEST(StrikeIk, ReachTestAgreesWithTheSolver) {
+  std::mt19937_64 rng(29);
+  const HandModel& m = defaultHandModel();
+  int reached = 0, missed = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int f = trial % kFingers;
+    const Hand side = trial % 2 ? Hand::Left : Hand::Right;
+    HandPose p = randomPose(m, rng, true);
+    HandPose q = randomPose(m, rng, true);
+    q.rootMm = p.rootMm;
+    q.yawDeg = p.yawDeg;
+    q.pitchDeg = p.pitchDeg;
+    q.rollDeg = p.rollDeg;
+    glm::dvec3 target = padPosition(m, side, q, f);
+    if (trial % 3 == 1) target += glm::dvec3(uniform(rng, -8, 8), uniform(rng, -8, 8), uniform(rng, -8, 8));
+    if (trial % 3 == 2) target += glm::dvec3(uniform(rng, -120, 120), uniform(rng, -120, 120), uniform(rng, -60, 60));
+    const bool full = solveStrike(m, side, p, f, target).reached;
+    SCOPED_TRACE(testing::Message() << "trial " << trial << " finger " << f);
+    EXPECT_EQ(reachesStrike(m, side, p, f, target), full);
+    (full ? reached : missed) += 1;
+  }
+  // Both answers occur often enough for the agreement to mean something.
+  EXPECT_GT(reached, 150);
+  EXPECT_GT(missed, 150);
+}
+
 }  // namespace
 }  // namespace kenban

@@ -123,5 +123,115 @@ TEST(MotionCheck, SegmentDistance) {
   EXPECT_DOUBLE_EQ(segmentDistance(a, a, {3, 4, 0}, {3, 4, 0}), 5.0);      // points
 }
 
+// The spread ranges the motion plans with are the model's, narrowed to where a finger clears its
+// neighbours turned away from it: at each narrowed end it still clears them, one step further it
+// would touch one of them whatever way that neighbour turns.
+TEST(Motion, SpreadRangesAreNarrowedToWhereNeighboursClear) {
+  const HandModel& h = defaultHandModel();
+  const HandModel m = withCollisionFreeSpreads(h);
+  auto bestGap = [&](int f, double spread, int n) {
+    double best = -1e9;
+    for (double lim : {h.jointLimits[n][0].minDeg, h.jointLimits[n][0].maxDeg}) {
+      HandPose p;
+      p.jointDeg = h.refPostureDeg;
+      p.jointDeg[f][0] = spread;
+      p.jointDeg[n][0] = lim;
+      const HandGeometry g = forwardKinematics(h, Hand::Right, p);
+      double gap = 1e9;
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+          gap = std::min(gap, segmentDistance(g.fingers[f].jointMm[a], g.fingers[f].jointMm[a + 1],
+                                              g.fingers[n].jointMm[b], g.fingers[n].jointMm[b + 1]) -
+                                  g.fingers[f].radiusMm[a] - g.fingers[n].radiusMm[b]);
+        }
+      }
+      best = std::max(best, gap);
+    }
+    return best;
+  };
+  int narrowed = 0;
+  for (int f = 1; f < kFingers; ++f) {
+    const JointRange& was = h.jointLimits[f][0];
+    const JointRange& now = m.jointLimits[f][0];
+    EXPECT_GE(now.minDeg, was.minDeg);
+    EXPECT_LE(now.maxDeg, was.maxDeg);
+    EXPECT_LE(now.minDeg, h.refPostureDeg[f][0]);
+    EXPECT_GE(now.maxDeg, h.refPostureDeg[f][0]);
+    for (int n : {f - 1, f + 1}) {
+      if (n < 1 || n >= kFingers) continue;
+      EXPECT_GE(bestGap(f, now.minDeg, n), 0.0) << "finger " << f + 1 << " beside " << n + 1;
+      EXPECT_GE(bestGap(f, now.maxDeg, n), 0.0) << "finger " << f + 1 << " beside " << n + 1;
+    }
+    for (double end : {now.minDeg - 1.0, now.maxDeg + 1.0}) {
+      if (end < was.minDeg || end > was.maxDeg) continue;
+      ++narrowed;
+      double worst = 1e9;
+      for (int n : {f - 1, f + 1}) {
+        if (n >= 1 && n < kFingers) worst = std::min(worst, bestGap(f, end, n));
+      }
+      EXPECT_LT(worst, 0.3) << "finger " << f + 1 << " could turn further, to " << end;
+    }
+  }
+  EXPECT_GE(narrowed, 1);  // the ring finger toward the middle finger, at least
+  // The other joints and the thumb keep their ranges.
+  for (int f = 0; f < kFingers; ++f) {
+    for (int j = f == 0 ? 0 : 1; j < kJoints; ++j) {
+      EXPECT_EQ(m.jointLimits[f][j].minDeg, h.jointLimits[f][j].minDeg);
+      EXPECT_EQ(m.jointLimits[f][j].maxDeg, h.jointLimits[f][j].maxDeg);
+    }
+  }
+}
+
+// A key held while the hand has to move far on (two octaves up, the same hand) is let go when
+// the finger no longer reaches it, not dragged across other keys while still down.
+TEST(Motion, AHeldKeyTheHandMustLeaveIsLetGoNotDragged) {
+  Piece p;
+  auto add = [&](int pitch, double on, double off) {
+    Note n;
+    n.onsetSec = on;
+    n.offsetSec = off;
+    n.pitch = pitch;
+    n.hand = Hand::Right;
+    p.notes.push_back(n);
+  };
+  add(60, 0.5, 3.0);  // C4, held through what follows
+  add(64, 0.8, 1.0);
+  add(67, 1.0, 1.2);
+  add(84, 1.6, 1.9);  // two octaves above the held key
+  add(88, 1.9, 2.2);
+  add(91, 2.2, 2.6);
+  Motion m;
+  const MotionCheckReport r = planAndCheck(p, &m);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  EXPECT_GE(m.heldReleasedEarly, 1);
+  // The frame F1 pays for the early release: C4 is not down while the hand is away.
+  EXPECT_LT(r.recall, 0.99);
+}
+
+// An octave with thumb and little finger (a stretch the thumb makes by swinging toward the
+// front of its key) and a sixth with thumb and index, in both hands.
+TEST(Motion, WideChordsAreReached) {
+  for (Hand h : {Hand::Right, Hand::Left}) {
+    for (const std::vector<int>& chord : {std::vector<int>{60, 72}, std::vector<int>{60, 64, 67, 72}}) {
+      Piece p;
+      for (int k = 0; k < 2; ++k) {
+        for (int pitch : chord) {
+          Note n;
+          n.onsetSec = 0.5 + k;
+          n.offsetSec = n.onsetSec + 0.6;
+          n.pitch = h == Hand::Left ? pitch - 24 : pitch;
+          n.hand = h;
+          p.notes.push_back(n);
+        }
+      }
+      const MotionCheckReport r = planAndCheck(p);
+      EXPECT_EQ(r.notesAccurate, r.notes) << handName(h) << " " << chord.size() << " notes: "
+                                          << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+      EXPECT_EQ(r.collisions, 0) << handName(h) << (r.collisionExamples.empty() ? "" : ": " + r.collisionExamples[0]);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kenban

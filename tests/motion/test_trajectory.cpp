@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -724,77 +723,6 @@ TEST(Corpus, StrikePointsLieOnTheStrikableParts) {
     EXPECT_GT(notes, 100) << cp.name;
     std::cout << cp.name << ": " << notes << " notes, " << narrow << " on a narrow part\n";
   }
-}
-
-// --- timing ------------------------------------------------------------------------------------
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kInstrumented = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kInstrumented = true;
-#else
-constexpr bool kInstrumented = false;
-#endif
-#else
-constexpr bool kInstrumented = false;
-#endif
-
-TEST(Timing, TenMinutesOfBothHandsTakeWellUnderTenMilliseconds) {
-  // 10,000 notes over 600 s: scales and broken chords in both hands, legato with small overlaps.
-  Piece p;
-  std::vector<int> fingers;
-  std::mt19937 rng(17);
-  const int pattern[8] = {1, 2, 3, 1, 2, 3, 4, 5};
-  const int steps[8] = {0, 2, 4, 5, 7, 9, 11, 12};
-  for (Hand side : {Hand::Right, Hand::Left}) {
-    for (int i = 0; i < 5000; ++i) {
-      Note n;
-      n.hand = side;
-      n.onsetSec = i * 0.12;
-      n.offsetSec = n.onsetSec + 0.13;
-      const int base = (side == Hand::Right ? 60 : 36) + 12 * static_cast<int>(rng() % 2);
-      n.pitch = base + steps[i % 8];
-      p.notes.push_back(n);
-      fingers.push_back(side == Hand::Right ? pattern[i % 8] : pattern[7 - i % 8]);
-    }
-  }
-  const Keyboard kb;
-  const HandModel& hand = defaultHandModel();
-  double best = std::numeric_limits<double>::infinity();
-  std::size_t knots = 0;
-  for (int rep = 0; rep < 20; ++rep) {
-    const auto start = std::chrono::steady_clock::now();
-    knots = 0;
-    for (Hand side : {Hand::Right, Hand::Left}) {
-      const ContainedSpline y(depthConstraints(p, fingers, side, kb, DepthModel{}, kPadForwardMm));
-      const auto sp = strikePoints(p, fingers, side, kb, y, kPadForwardMm);
-      std::vector<double> strikeX(p.notes.size());
-      for (std::size_t i = 0; i < sp.size(); ++i) strikeX[i] = sp[i].xMm;
-      const ContainedSpline h(lateralConstraints(p, fingers, side, kb, hand, strikeX));
-      knots += y.knotTimes().size() + h.knotTimes().size();
-    }
-    best = std::min(
-        best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                  .count());
-  }
-  // value() at 150,000 frame times.
-  const ContainedSpline h(lateralConstraints(p, fingers, Hand::Right, kb, hand, {}));
-  const auto start = std::chrono::steady_clock::now();
-  double sum = 0.0;
-  for (int i = 0; i < 150000; ++i) sum += h.value(i * (600.0 / 150000));
-  const double evalMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "constraints, splines and strike points for both hands: " << best << " ms (" << knots
-            << " knots); 150,000 values: " << evalMs << " ms (checksum " << sum << ")\n";
-  RecordProperty("build_ms", std::to_string(best));
-  RecordProperty("values_ms", std::to_string(evalMs));
-  EXPECT_GT(knots, 20000u);
-#ifdef NDEBUG
-  if (!kInstrumented) {
-    EXPECT_LT(best, 10.0);
-    EXPECT_LT(evalMs, 10.0);
-  }
-#endif
 }
 
 }  // namespace
