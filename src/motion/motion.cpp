@@ -718,14 +718,18 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // knuckle (the thumb: its base) straightens by as much as lifts it there. The lift is a
     // smooth function of the shortfall, so the motion stays C1.
     for (int f = 0; f < kFingers; ++f) {
-      if (liftWeight[f] <= 0.0) continue;
+      // A striking finger away from its key's press (on its way, or let go) is lifted too, by
+      // its freedom: a stroke whose target the hand has not reached yet, or has left, must not
+      // sweep low over other keys.
+      const double weight = std::max(liftWeight[f], freedom[f]);
+      if (weight <= 0.0) continue;
       const glm::dvec3 pad = padPosition(hand, side, p, f);
       const double ramp = ease((pad.y - (blackFront - 10.0)) / 10.0);
       const double need = cfg.clearanceMm + 1.0 + blackHeight * ramp - pad.z;
       constexpr double kSoft = 2.0;
       const double lift = need >= kSoft ? need : (need > -kSoft ? (need + kSoft) * (need + kSoft) / (4 * kSoft) : 0.0);
       if (lift <= 0.0) continue;
-      p.jointDeg[f][1] -= liftWeight[f] * lift / kLiftLeverMm * (180.0 / M_PI);
+      p.jointDeg[f][1] -= weight * lift / kLiftLeverMm * (180.0 / M_PI);
     }
     // Neighbouring fingers keep apart: where two capsules come closer than collisionMarginMm,
     // both turn their spread away, each by its freedom (a smooth function of the overlap and of

@@ -73,7 +73,7 @@ struct MotionConfig {
   double collisionMarginMm = 1.5;
   double collisionTurnMaxDeg = 15.0;
   // A striking finger makes way too, except within this time of its key being down.
-  double collisionFreeSec = 0.02;
+  double collisionFreeSec = 0.006;
   DepthModel depth;
 };
 
