@@ -4,7 +4,8 @@ project(kenban VERSION 0.1.0 LANGUAGES CXX)
 
 # --- options -------------------------------------------------------------
 option(KENBAN_WITH_RENDER "Build the window and renderer (render/)" OFF)
-option(KENBAN_WITH_USB "Build libusb device naming and hot-plug" OFF)
+# KENBAN_WITH_USB (libusb device naming and hot-plug) is declared with kenban_midi below: it
+# defaults to ON when libusb-1.0 is found.
 option(KENBAN_WERROR "Treat warnings as errors" OFF)
 option(KENBAN_SANITIZE "Build with ASan and UBSan" OFF)
 option(KENBAN_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
@@ -44,7 +45,7 @@ find_package(nlohmann_json REQUIRED)
 # --- libraries --------------------------------------------------------------
 # kenban_core: the pure library (standard library, GLM, toml++ parsing of given text).
 # One static library per module so that a module's tests link only what it needs.
-set(KENBAN_CORE_MODULES config music keyboard hand fingering motion)
+set(KENBAN_CORE_MODULES config music keyboard hand fingering motion follow)
 foreach(mod IN LISTS KENBAN_CORE_MODULES)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${mod}/*.cpp)
   add_library(kenban_${mod} STATIC ${_src})
@@ -57,6 +58,7 @@ target_link_libraries(kenban_keyboard PUBLIC kenban_config)
 target_link_libraries(kenban_hand PUBLIC kenban_config glm::glm)
 target_link_libraries(kenban_fingering PUBLIC kenban_music kenban_keyboard kenban_hand)
 target_link_libraries(kenban_motion PUBLIC kenban_fingering kenban_music kenban_keyboard kenban_hand glm::glm)
+target_link_libraries(kenban_follow PUBLIC kenban_music)
 
 # Default configs embedded from config/, so that the built-in defaults are the shipped files.
 function(kenban_embed target file symbol namespace)
@@ -71,13 +73,26 @@ endfunction()
 kenban_embed(kenban_fingering ${CMAKE_SOURCE_DIR}/config/costs/speed.toml embeddedSpeedCostToml kenban)
 
 add_library(kenban_core INTERFACE)
-target_link_libraries(kenban_core INTERFACE kenban_motion kenban_fingering kenban_music kenban_keyboard kenban_hand kenban_config)
+target_link_libraries(kenban_core INTERFACE kenban_follow kenban_motion kenban_fingering kenban_music kenban_keyboard kenban_hand kenban_config)
 
-# kenban_midi: Standard MIDI Files now; live input, replay and take recording later.
+# kenban_midi: Standard MIDI Files, live input (RtMidi: ALSA and JACK), USB device names and
+# hot-plug (libusb), replay of a file as a live source, the event ring, take recording.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(RTMIDI REQUIRED IMPORTED_TARGET rtmidi)
+pkg_check_modules(LIBUSB QUIET IMPORTED_TARGET libusb-1.0)
+option(KENBAN_WITH_USB "Build libusb device naming and hot-plug" ${LIBUSB_FOUND})
+if(KENBAN_WITH_USB AND NOT LIBUSB_FOUND)
+  message(FATAL_ERROR "KENBAN_WITH_USB is ON but libusb-1.0 was not found (apt-get install libusb-1.0-0-dev)")
+endif()
 file(GLOB KENBAN_MIDI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/midi_io/*.cpp)
 add_library(kenban_midi STATIC ${KENBAN_MIDI_SRC})
 target_include_directories(kenban_midi PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(kenban_midi PUBLIC kenban_music)
+target_link_libraries(kenban_midi PUBLIC kenban_music PRIVATE PkgConfig::RTMIDI Threads::Threads)
+if(KENBAN_WITH_USB)
+  target_link_libraries(kenban_midi PRIVATE PkgConfig::LIBUSB)
+  target_compile_definitions(kenban_midi PRIVATE KENBAN_HAVE_LIBUSB=1)
+endif()
 kenban_warnings(kenban_midi)
 
 # --- the default piece, generated from its text source and embedded -------------

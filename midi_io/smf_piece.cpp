@@ -6,6 +6,7 @@
 #include <map>
 
 #include "midi_io/smf.h"
+#include "midi_io/smf_tempo.h"
 
 namespace kenban::midi {
 namespace {
@@ -56,6 +57,46 @@ double readTrackNotes(const SmfTrack& track, int trackIndex, double startSec, Pi
   return endSec;
 }
 
+// Bar lines and beats from the time signatures (4/4 until the first), through the tempo map, up to
+// the last event. A signature that changes inside a bar starts a new bar there. Formats 0 and 1
+// with a metrical division only: SMPTE time and format 2's separate sequences have no one grid.
+void assignBars(const SmfFile& file, Piece& piece) {
+  if (file.division <= 0 || file.format == 2) return;
+  constexpr std::size_t kMaxBars = 100000;  // a corrupt file's huge end tick stays bounded
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> tempo;
+  std::vector<std::pair<std::uint64_t, std::pair<int, int>>> sigs;  // tick, (numerator, denominator)
+  std::uint64_t endTick = 0;
+  for (const SmfTrack& t : file.tracks) {
+    for (const SmfEvent& e : t.events) {
+      endTick = std::max(endTick, e.tick);
+      if (detail::isTempoEvent(e)) tempo.emplace_back(e.tick, detail::tempoUsPerQuarter(e));
+      if (e.status == 0xFF && e.metaType == 0x58 && e.data.size() >= 2 && e.data[0] > 0 && e.data[1] <= 6) {
+        sigs.push_back({e.tick, {e.data[0], 1 << e.data[1]}});
+      }
+    }
+  }
+  const auto byTick = [](const auto& a, const auto& b) { return a.first < b.first; };
+  std::stable_sort(tempo.begin(), tempo.end(), byTick);
+  std::stable_sort(sigs.begin(), sigs.end(), byTick);
+  const detail::TempoMap map(file.division, tempo);
+  std::pair<int, int> sig{4, 4};
+  std::size_t next = 0;
+  long double barTick = 0.0L;
+  while (barTick < static_cast<long double>(endTick) && piece.barStartsSec.size() < kMaxBars) {
+    while (next < sigs.size() && static_cast<long double>(sigs[next].first) <= barTick) sig = sigs[next++].second;
+    long double barLen = static_cast<long double>(file.division) * 4.0L * sig.first / sig.second;
+    if (next < sigs.size()) barLen = std::min(barLen, static_cast<long double>(sigs[next].first) - barTick);
+    const bool compound = sig.first > 3 && sig.first % 3 == 0 && sig.second >= 8;
+    const long double beatLen = static_cast<long double>(file.division) * 4.0L / sig.second * (compound ? 3 : 1);
+    piece.barStartsSec.push_back(map.seconds(static_cast<std::uint64_t>(barTick + 0.5L)));
+    for (long double b = barTick; b < barTick + barLen - 0.5L && piece.beatStartsSec.size() < 16 * kMaxBars;
+         b += beatLen) {
+      piece.beatStartsSec.push_back(map.seconds(static_cast<std::uint64_t>(b + 0.5L)));
+    }
+    barTick += barLen;
+  }
+}
+
 }  // namespace
 
 Piece smfToPiece(const SmfFile& file) {
@@ -75,6 +116,7 @@ Piece smfToPiece(const SmfFile& file) {
   // Formats 0 and 1 name the whole sequence in the first track.
   if (file.format != 2 && !file.tracks.empty()) piece.title = file.tracks[0].name;
   piece.warnings = file.warnings;
+  assignBars(file, piece);
   return piece;
 }
 

@@ -23,12 +23,30 @@ endfunction()
 kenban_test(test_music music kenban_music)
 kenban_test(test_keyboard keyboard kenban_keyboard)
 kenban_test(test_hand hand kenban_hand)
-kenban_test(test_fingering fingering kenban_fingering nlohmann_json::nlohmann_json)
+kenban_test(test_fingering fingering kenban_fingering kenban_midi nlohmann_json::nlohmann_json)
 kenban_test(test_motion motion kenban_motion kenban_midi)
 kenban_test(test_midi_io midi_io kenban_midi)
+kenban_test(test_follow follow kenban_follow kenban_midi)
 kenban_test(test_app app kenban_app nlohmann_json::nlohmann_json)
 if(TARGET kenban AND TARGET test_app)
   add_dependencies(test_app kenban)
+endif()
+# Live MIDI: ports, USB names, replay, and JACK tests that run the kenban executable (a private
+# jackd per test; skipped without jackd). They measure timing, so they share one resource lock:
+# ctest never runs two of them at once.
+file(GLOB _live_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/live/*.cpp)
+add_executable(test_live ${_live_src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp
+                         ${CMAKE_CURRENT_SOURCE_DIR}/support/jack_server.cpp)
+target_include_directories(test_live PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(test_live PRIVATE kenban_midi GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_live PRIVATE
+  KENBAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  KENBAN_CORPUS_DEFAULT="${KENBAN_CORPUS_DEFAULT}"
+  KENBAN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+kenban_warnings(test_live)
+gtest_discover_tests(test_live DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK kenban_live_midi)
+if(TARGET kenban)
+  add_dependencies(test_live kenban)
 endif()
 
 # Benchmarks (Google Benchmark): built here, run by tools/bench.sh, not by ctest.

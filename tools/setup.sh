@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Installs what kenban needs to build and test on Debian 12, with apt-get, only where missing.
 # Usage: tools/setup.sh            (build dependencies)
-#        tools/setup.sh --tests    (also the test tools: clang with libFuzzer, Google Benchmark)
+#        tools/setup.sh --tests    (also the test tools: clang with libFuzzer, Google Benchmark,
+#                                   jackd for the live MIDI tests)
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build g++ pkg-config
   libglm-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
+  librtmidi-dev libusb-1.0-0-dev
 )
 if [[ "${1:-}" == "--tests" ]]; then
-  packages+=(libbenchmark-dev clang libclang-rt-14-dev)
+  packages+=(libbenchmark-dev clang libclang-rt-14-dev jackd2)
 fi
 
 missing=()

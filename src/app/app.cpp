@@ -12,6 +12,7 @@
 
 #include "app/common.h"
 #include "app/motion_io.h"
+#include "app/send_cmd.h"
 #include "fingering/match_rates.h"
 #include "music/pig.h"
 #include "music/pitch.h"
@@ -140,7 +141,8 @@ int runPlan(const PlanArgs& a) {
     j["warnings"] = lp.piece.warnings;
     if (motion) {
       j["motion"] = {{"frames", motion->frameTimes.size()}, {"fps", motion->fps},
-                     {"seconds", motionSec}, {"concerns", motion->notesOfConcern}};
+                     {"seconds", motionSec}, {"concerns", motion->notesOfConcern},
+                     {"held_keys_let_go_early", motion->heldReleasedEarly}};
     }
     if (report) j["check"] = checkJson(*report);
     os << j.dump(2) << "\n";
@@ -188,6 +190,10 @@ int runPlan(const PlanArgs& a) {
        << " fps in " << fmt("%.3f", motionSec * 1000.0) << " ms";
     if (!a.motionOut.empty()) os << ", written to " << a.motionOut;
     os << "\n";
+    if (motion->heldReleasedEarly > 0) {
+      os << "  motion: " << motion->heldReleasedEarly
+         << " held keys let go before their note-off, where the hand had to move on\n";
+    }
   }
   if (report) {
     os << checkText(*report);
@@ -423,6 +429,9 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"speed", "parncutt"}));
   eval->add_option("--cost-config", evalArgs.costConfig, "Weights for the speed model (--corpus)");
 
+  SendArgs sendArgs;
+  CLI::App* send = addSendCommand(app, sendArgs);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -438,6 +447,7 @@ int run(int argc, char** argv) {
 
   try {
     if (*plan) return runPlan(planArgs);
+    if (*send) return runSend(sendArgs);
     if (*eval) {
       if (!evalArgs.corpus.empty()) {
         if (!evalArgs.files.empty()) throw InputError("eval: give either files or --corpus, not both");

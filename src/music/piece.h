@@ -43,6 +43,8 @@ struct Piece {
   std::vector<std::string> trackNames;   // SMF track names by track index ("" where none)
   std::string title;
   std::vector<std::string> warnings;     // what a lenient reader tolerated, in words
+  std::vector<double> barStartsSec;      // bar lines from the SMF time signatures; empty = unknown
+  std::vector<double> beatStartsSec;     // beats (the denominator; a dotted one in 6/8, 9/8, 12/8)
 };
 
 // Notes whose onsets lie within this window of a chord's first onset are one chord (PIG's rule).

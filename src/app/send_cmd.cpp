@@ -1,0 +1,152 @@
+// `kenban send` (see send_cmd.h). Sections: options, playing.
+//
+// The playing loop waits for each message's time in sigtimedwait with INT, TERM and HUP blocked,
+// so a signal ends the wait at once and the notes still sounding are released, with no handler
+// and no global flag.
+#include "app/send_cmd.h"
+
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app/common.h"
+#include "midi_io/midi_output.h"
+#include "midi_io/replay.h"
+#include "midi_io/smf.h"
+
+namespace kenban::app {
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// Blocks the stop signals for this thread (and the MIDI threads started after it); restores the
+// old mask when it goes.
+class StopSignals {
+ public:
+  StopSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    sigaddset(&set_, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &set_, &old_);
+  }
+  ~StopSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+  // Waits until `due`; false when a stop signal came first.
+  bool waitUntil(std::chrono::steady_clock::time_point due) {
+    for (;;) {
+      const auto left = due - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0)) return true;
+      const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+      const int r = sigtimedwait(&set_, nullptr, &ts);
+      if (r > 0) return false;
+      // EAGAIN: the time came; EINTR: another signal; both check the clock again.
+    }
+  }
+
+ private:
+  sigset_t set_{};
+  sigset_t old_{};
+};
+
+}  // namespace
+
+// --- options -----------------------------------------------------------------------------------
+CLI::App* addSendCommand(CLI::App& app, SendArgs& a) {
+  CLI::App* sub = app.add_subcommand(
+      "send", "Play a MIDI file out to a MIDI port in real time, as if played on a keyboard");
+  sub->add_option("file", a.file, "The Standard MIDI File to play")->required();
+  sub->add_option("--port", a.port,
+                  "Destination port: its number, its name or part of it (JACK: our port "
+                  "kenban-send:out is connected to it)")
+      ->required();
+  sub->add_option("--api", a.api, "MIDI system: default (ALSA, else JACK), alsa or jack")
+      ->check(CLI::IsMember({"default", "alsa", "jack"}));
+  sub->add_option("--speed", a.speed, "Speed factor (2 = twice as fast); default 1");
+  sub->add_option("--from", a.fromSec, "Start this many seconds into the file; default 0");
+  sub->add_option("--wait", a.waitSec, "Seconds to wait for the destination port to appear; default 3");
+  return sub;
+}
+
+// --- playing -----------------------------------------------------------------------------------
+int runSend(const SendArgs& a) {
+  const std::optional<midi::MidiApi> api = midi::parseMidiApi(a.api);
+  if (!api) throw InputError("--api " + a.api + ": must be default, alsa or jack");
+  midi::ReplayOptions options;
+  options.speed = a.speed;
+  options.fromSec = a.fromSec;
+  if (!(std::isfinite(a.speed) && a.speed > 0.0 && a.speed <= 1000.0)) {
+    throw InputError("--speed " + num(a.speed) + ": must be above 0 and at most 1000");
+  }
+  if (!(std::isfinite(a.fromSec) && a.fromSec >= 0.0)) {
+    throw InputError("--from " + num(a.fromSec) + ": must be 0 seconds or more");
+  }
+  if (!(std::isfinite(a.waitSec) && a.waitSec >= 0.0 && a.waitSec <= 600.0)) {
+    throw InputError("--wait " + num(a.waitSec) + ": must be between 0 and 600 seconds");
+  }
+  Result<midi::SmfFile> file = midi::readSmfFile(a.file, midi::SmfMode::Lenient);
+  if (!file) throw InputError(file.error().toString());
+  const std::vector<midi::TimedMessage> schedule = midi::buildReplaySchedule(file.value(), options);
+
+  StopSignals signals;  // before the MIDI client starts its threads, so that they inherit it
+  midi::MidiOutput out;
+  midi::MidiOutputConfig config;
+  config.api = *api;
+  config.destination = a.port;
+  config.waitSec = a.waitSec;
+  if (midi::Status s = out.open(config); !s) throw InputError(s.message());
+
+  // Notes sounding, so that a stop releases them.
+  std::uint8_t sounding[16][128] = {};
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  std::size_t sent = 0;
+  bool stopped = false;
+  for (const midi::TimedMessage& m : schedule) {
+    if (!signals.waitUntil(start + std::chrono::nanoseconds(m.offsetNs))) {
+      stopped = true;
+      break;
+    }
+    if (midi::Status s = out.send(m.bytes); !s) {
+      std::cerr << "kenban send: " << s.message() << "\n";
+      return kExitInternal;
+    }
+    ++sent;
+    const int kind = m.bytes[0] & 0xF0, ch = m.bytes[0] & 0x0F;
+    if (m.bytes.size() >= 3 && kind == 0x90 && m.bytes[2] > 0 && sounding[ch][m.bytes[1]] < 255) {
+      ++sounding[ch][m.bytes[1]];
+    } else if (m.bytes.size() >= 3 && (kind == 0x80 || kind == 0x90) && sounding[ch][m.bytes[1]] > 0) {
+      --sounding[ch][m.bytes[1]];
+    }
+  }
+  for (int ch = 0; ch < 16; ++ch) {
+    for (int p = 0; p < 128; ++p) {
+      for (; sounding[ch][p] > 0; --sounding[ch][p]) {
+        const std::uint8_t off[3] = {static_cast<std::uint8_t>(0x80 | ch), static_cast<std::uint8_t>(p), 0};
+        out.send(off);
+      }
+    }
+  }
+  const std::string dest = out.destination();
+  out.close();
+  const double sec = std::chrono::duration<double>(Clock::now() - start).count();
+  std::cout << "kenban send: " << a.file << " -> " << dest << ": " << sent << " of " << schedule.size()
+            << " messages in " << num(std::round(sec * 1000.0) / 1000.0) << " s"
+            << (stopped ? " (stopped by a signal)" : "") << "\n";
+  return stopped ? 130 : kExitOk;
+}
+
+}  // namespace kenban::app

@@ -1,0 +1,26 @@
+// `kenban send FILE --port NAME`: plays a Standard MIDI File out to a MIDI port in real time.
+#pragma once
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace kenban::app {
+
+struct SendArgs {
+  std::string file;
+  std::string port;             // destination: number, name or part of a name
+  std::string api = "default";  // default (ALSA, else JACK), alsa or jack
+  double speed = 1.0;
+  double fromSec = 0.0;
+  double waitSec = 3.0;  // how long to wait for the destination to appear
+};
+
+// Registers the `send` subcommand on `app`, filling `a`; returns it.
+CLI::App* addSendCommand(CLI::App& app, SendArgs& a);
+// Plays the file; throws InputError on bad arguments, a bad file or no such port (exit status 2).
+// Returns 0 when the file was played to its end, 130 when a signal (INT, TERM, HUP) stopped it.
+int runSend(const SendArgs& a);
+
+}  // namespace kenban::app
