@@ -323,75 +323,115 @@ std::vector<ChordState> solveLine(std::span<const LineChord> chords, const HandM
 }
 
 // --- chord reduction ---------------------------------------------------------------------------
+ChordReduction makeChordPlayable(LineChord& c, const HandModel& hand, const SpeedCostConfig& cfg) {
+  ChordReduction out;
+  if (c.notes.size() == 1) return out;  // one key: every finger can play it (fixed ones are 1..5)
+  std::vector<ChordState> tmp;
+  appendStates(c, hand, cfg, true, tmp);
+  if (!tmp.empty()) return out;
+  tmp.clear();
+  appendStates(c, hand, cfg, false, tmp);
+  if (!tmp.empty()) {
+    for (LineNote& ln : c.notes) {
+      if (ln.fixedFinger) {
+        out.released.push_back(ln);
+        ln.fixedFinger = 0;
+      }
+    }
+    return out;
+  }
+  // Greedy reduction.
+  std::vector<LineNote> all = c.notes;
+  for (LineNote& ln : all) ln.fixedFinger = 0;
+  std::vector<int> order;
+  const int n = static_cast<int>(all.size());
+  order.push_back(n - 1);
+  if (n > 1) order.push_back(0);
+  for (int i = n - 2; i >= 1; --i) order.push_back(i);
+  LineChord kept;
+  kept.onsetSec = c.onsetSec;
+  kept.duplicateOf = c.duplicateOf;
+  for (int i : order) {
+    LineChord trial = kept;
+    trial.notes.push_back(all[i]);
+    std::sort(trial.notes.begin(), trial.notes.end(),
+              [](const LineNote& x, const LineNote& y) { return x.uMm < y.uMm; });
+    tmp.clear();
+    appendStates(trial, hand, cfg, false, tmp);
+    if (!tmp.empty()) {
+      kept = std::move(trial);
+    } else {
+      out.dropped.push_back(all[i]);
+    }
+  }
+  c = std::move(kept);
+  return out;
+}
+
 namespace {
 
-// Makes every chord playable: releases fixed fingers no state honours, and drops notes from chords
-// wider than the hand (keeping the little-finger-side outer voice first, then the thumb side,
-// then inner notes from the little-finger side). Dropped notes are reported.
+// Makes every chord playable (makeChordPlayable), reporting what was released or dropped.
 void makePlayable(std::vector<LineChord>& chords, const Piece& piece, const HandModel& hand,
                   const SpeedCostConfig& cfg, std::vector<int>& dropped,
                   std::vector<std::string>& concerns) {
-  std::vector<ChordState> tmp;
   for (LineChord& c : chords) {
-    if (c.notes.size() == 1) continue;  // one key: every finger can play it (fixed ones are 1..5)
-    tmp.clear();
-    appendStates(c, hand, cfg, true, tmp);
-    if (!tmp.empty()) continue;
-    tmp.clear();
-    appendStates(c, hand, cfg, false, tmp);
-    if (!tmp.empty()) {
-      for (LineNote& ln : c.notes) {
-        if (ln.fixedFinger) {
-          concerns.push_back("note " + std::to_string(ln.noteIndex) + " (" +
-                             spellPitch(ln.pitch) + "): fixed finger " +
-                             std::to_string(ln.fixedFinger) + " cannot play this chord; released");
-          ln.fixedFinger = 0;
-        }
-      }
-      continue;
+    const ChordReduction r = makeChordPlayable(c, hand, cfg);
+    for (const LineNote& ln : r.released) {
+      concerns.push_back("note " + std::to_string(ln.noteIndex) + " (" + spellPitch(ln.pitch) +
+                         "): fixed finger " + std::to_string(ln.fixedFinger) +
+                         " cannot play this chord; released");
     }
-    // Greedy reduction.
-    std::vector<LineNote> all = c.notes;
-    for (LineNote& ln : all) ln.fixedFinger = 0;
-    std::vector<int> order;
-    const int n = static_cast<int>(all.size());
-    order.push_back(n - 1);
-    if (n > 1) order.push_back(0);
-    for (int i = n - 2; i >= 1; --i) order.push_back(i);
-    LineChord kept;
-    kept.onsetSec = c.onsetSec;
-    kept.duplicateOf = c.duplicateOf;
-    for (int i : order) {
-      LineChord trial = kept;
-      trial.notes.push_back(all[i]);
-      std::sort(trial.notes.begin(), trial.notes.end(),
-                [](const LineNote& x, const LineNote& y) { return x.uMm < y.uMm; });
-      tmp.clear();
-      appendStates(trial, hand, cfg, false, tmp);
-      if (!tmp.empty()) {
-        kept = std::move(trial);
-      } else {
-        dropped.push_back(all[i].noteIndex);
-        concerns.push_back("note " + std::to_string(all[i].noteIndex) + " (" +
-                           spellPitch(all[i].pitch) + " at " +
-                           std::to_string(piece.notes[all[i].noteIndex].onsetSec) +
-                           " s): chord wider than the hand or more than five keys; not fingered");
-      }
+    for (const LineNote& ln : r.dropped) {
+      dropped.push_back(ln.noteIndex);
+      concerns.push_back("note " + std::to_string(ln.noteIndex) + " (" + spellPitch(ln.pitch) +
+                         " at " + std::to_string(piece.notes[ln.noteIndex].onsetSec) +
+                         " s): chord wider than the hand or more than five keys; not fingered");
     }
-    c = std::move(kept);
   }
 }
+
+}  // namespace
+
+std::vector<LineChord> playableLineChords(const Piece& piece, Hand h, const Keyboard& keyboard,
+                                          const HandModel& hand, const PlanOptions& opt,
+                                          std::vector<int>* dropped,
+                                          std::vector<std::string>* concerns) {
+  std::vector<LineChord> chords =
+      buildLineChords(piece, h, keyboard, opt.speed.thumbOnTonic != 0.0 ? opt.speed.keyWindowSec : 0.0,
+                      opt.speed.phraseGapSec);
+  std::vector<int> droppedHere;
+  std::vector<std::string> concernsHere;
+  makePlayable(chords, piece, hand, opt.speed, dropped ? *dropped : droppedHere,
+               concerns ? *concerns : concernsHere);
+  return chords;
+}
+
+void applyPath(std::span<const LineChord> chords, std::span<const ChordState> path,
+               std::vector<int>& fingerPerNote) {
+  assert(chords.size() == path.size());
+  for (std::size_t i = 0; i < chords.size(); ++i) {
+    const LineChord& c = chords[i];
+    const ChordState& s = path[i];
+    for (std::size_t k = 0; k < c.notes.size() && k < s.size; ++k) {
+      fingerPerNote[c.notes[k].noteIndex] = s.fingers[k];
+    }
+    for (std::size_t k = 0; k + 1 < c.duplicateOf.size(); k += 2) {
+      fingerPerNote[c.duplicateOf[k]] = fingerPerNote[c.duplicateOf[k + 1]];
+    }
+  }
+}
+
+namespace {
 
 void planHand(const Piece& piece, Hand h, const Keyboard& keyboard, const HandModel& hand,
               const PlanOptions& opt, PlanResult& res) {
   HandPlanStats& st = h == Hand::Right ? res.right : res.left;
-  std::vector<LineChord> chords = buildLineChords(piece, h, keyboard, opt.speed.thumbOnTonic != 0.0 ? opt.speed.keyWindowSec : 0.0,
-                      opt.speed.phraseGapSec);
+  std::vector<int> dropped;
+  std::vector<LineChord> chords =
+      playableLineChords(piece, h, keyboard, hand, opt, &dropped, &res.notesOfConcern);
   for (const Note& n : piece.notes) st.notes += n.hand == h ? 1 : 0;
   st.chords = static_cast<int>(chords.size());
   if (chords.empty()) return;
-  std::vector<int> dropped;
-  makePlayable(chords, piece, hand, opt.speed, dropped, res.notesOfConcern);
   st.unfingered = static_cast<int>(dropped.size());
 
   std::vector<ChordState> path;
@@ -427,15 +467,10 @@ void planHand(const Piece& piece, Hand h, const Keyboard& keyboard, const HandMo
     path = solveLine(chords, hand, opt.speed, &st.cost);
   }
 
+  applyPath(chords, path, res.finger);
   for (std::size_t i = 0; i < chords.size(); ++i) {
     const LineChord& c = chords[i];
     const ChordState& s = path[i];
-    for (std::size_t k = 0; k < c.notes.size() && k < s.size; ++k) {
-      res.finger[c.notes[k].noteIndex] = s.fingers[k];
-    }
-    for (std::size_t k = 0; k + 1 < c.duplicateOf.size(); k += 2) {
-      res.finger[c.duplicateOf[k]] = res.finger[c.duplicateOf[k + 1]];
-    }
     // Hard span limits: within the chord (the state space already excludes them; counted as a check).
     for (std::size_t x = 0; x < c.notes.size() && x < s.size; ++x) {
       for (std::size_t y = x + 1; y < c.notes.size() && y < s.size; ++y) {

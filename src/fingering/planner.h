@@ -92,4 +92,28 @@ double pathCost(std::span<const LineChord> chords, std::span<const ChordState> s
 std::vector<ChordState> solveLine(std::span<const LineChord> chords, const HandModel& hand,
                                   const SpeedCostConfig& cfg, double* totalCost = nullptr);
 
+// --- the steps of planFingering, for solvers that share its columns ------------------------
+// What making a chord playable changed: fixed fingers released, notes dropped (in that order).
+struct ChordReduction {
+  std::vector<LineNote> released;  // notes whose fixed finger no state honoured
+  std::vector<LineNote> dropped;   // notes left out of a chord wider than the hand
+};
+
+// Makes one chord playable as planFingering does: releases fixed fingers no state honours, else
+// drops notes (keeping the little-finger-side outer voice first, then the thumb side, then inner
+// notes from the little-finger side). A reduced chord keeps only its onset and duplicates.
+ChordReduction makeChordPlayable(LineChord& chord, const HandModel& hand, const SpeedCostConfig& cfg);
+
+// The columns planFingering solves for one hand (the options' tonic and phrase settings, every
+// chord made playable); dropped note indices and messages are appended where given.
+std::vector<LineChord> playableLineChords(const Piece& piece, Hand hand, const Keyboard& keyboard,
+                                          const HandModel& handModel, const PlanOptions& options,
+                                          std::vector<int>* dropped = nullptr,
+                                          std::vector<std::string>* concerns = nullptr);
+
+// Writes a path's fingers per note into fingerPerNote (indexed like Piece::notes); removed
+// duplicates of a pitch take the finger of the note kept.
+void applyPath(std::span<const LineChord> chords, std::span<const ChordState> path,
+               std::vector<int>& fingerPerNote);
+
 }  // namespace kenban
