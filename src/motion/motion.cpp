@@ -824,9 +824,11 @@ Motion planMotion(const Piece& piece, std::span<const int> fingers, const Keyboa
   double end = 0.0;
   for (const Note& n : piece.notes) end = std::max(end, n.offsetSec);
   end += config.releaseSec + 0.1;
-  const auto count = static_cast<std::size_t>(std::ceil(end * config.fps)) + 1;
-  m.frameTimes.resize(count);
-  for (std::size_t i = 0; i < count; ++i) m.frameTimes[i] = static_cast<double>(i) / config.fps;
+  if (config.framesToSec >= 0.0) end = std::min(end, config.framesToSec);
+  // Frames on the grid k / fps, from framesFromSec (the whole piece from 0 by default).
+  const long first = static_cast<long>(std::ceil(std::max(0.0, config.framesFromSec) * config.fps - 1e-9));
+  const long last = static_cast<long>(std::ceil(end * config.fps));
+  for (long k = first; k <= last; ++k) m.frameTimes.push_back(static_cast<double>(k) / config.fps);
   planHand(piece, fingers, Hand::Right, keyboard, hand, config, m);
   planHand(piece, fingers, Hand::Left, keyboard, hand, config, m);
   return m;

@@ -19,6 +19,10 @@ namespace kenban {
 
 struct MotionConfig {
   double fps = 120.0;
+  // The frames made: those of the grid k / fps in [framesFromSec, framesToSec] (framesToSec < 0:
+  // to the end of the piece). A window of a live session asks for a part only.
+  double framesFromSec = 0.0;
+  double framesToSec = -1.0;
   // Keyframes per note: the finger starts moving up to leadSec before the onset (never before
   // its previous release is over), is pressed at the onset, released at the offset, and is back
   // in its following posture releaseSec after the offset.
