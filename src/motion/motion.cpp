@@ -74,6 +74,7 @@ struct Stroke {
 struct WristPath {
   ContainedSpline x, y;     // wrist x and y
   ContainedSpline z;        // wrist height
+  ContainedSpline yaw;      // degrees: 0 but where a wide chord turns the hand
   ContainedSpline meanSpread;
   std::vector<std::pair<double, double>> thumbSpans;  // [start, end] of thumb strokes
   double rampSec = 0.1;
@@ -96,6 +97,7 @@ HandPose poseAt(const WristPath& w, double t, const HandModel& hand) {
   HandPose p;
   p.rootMm = glm::dvec3(w.x.value(t), w.y.value(t), w.z.value(t));
   p.rollDeg = -w.roll(t);  // negative roll lowers the thumb side (hand/kinematics.h)
+  p.yawDeg = w.yaw.value(t);
   const double m = std::clamp(w.meanSpread.value(t), 0.0, 1.0);
   for (int f = 0; f < kFingers; ++f) p.jointDeg[f] = followingPosture(hand, f, m);
   return p;
@@ -301,11 +303,12 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   std::sort(w.thumbSpans.begin(), w.thumbSpans.end());
 
   // Front-back, strike points, then lateral, then height.
-  w.y = ContainedSpline(earlyRelease(depthConstraints(piece, fing, side, kb, cfg.depth, padForward), cfg));
+  const std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, cfg.depth, padForward);
+  w.y = ContainedSpline(earlyRelease(depthRanges, cfg));
   std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward);
   std::vector<double> strikeX(piece.notes.size(), 0.0);
   for (int i : notes) strikeX[i] = sp[i].xMm;
-  const std::vector<IntervalConstraint> lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
+  std::vector<IntervalConstraint> lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
   {
     // Chords: the wrist range where the inverse kinematics reaches every key of the chord at
     // once (found by a search outward from the reference position, then bisection of both
@@ -313,7 +316,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // finger limits the others.
     std::vector<int> chordOf(piece.notes.size(), -1);
     std::vector<char> replaced(chords.size(), 0);
-    std::vector<IntervalConstraint> xs;
+    std::vector<IntervalConstraint> xs, yawAt, forwardAt;
     for (std::size_t ci = 0; ci < chords.size(); ++ci) {
       std::vector<int> cn;
       for (int i : chords[ci].notes) {
@@ -332,8 +335,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         offMin = std::min(offMin, piece.notes[i].offsetSec);
       }
       HandPose p = poseAt(w, on, hand);
+      double yaw = 0.0, forward = 0.0;
       auto reaches = [&](double x) {
-        p.rootMm = glm::dvec3(x, w.y.value(on), zProbe);
+        p.rootMm = glm::dvec3(x, w.y.value(on) + forward, zProbe);
+        p.yawDeg = yaw;
         for (std::size_t k = 0; k < cn.size(); ++k) {
           if (!reachesStrike(hand, side, p, fing[cn[k]] - 1, targets[k])) return false;
         }
@@ -349,12 +354,26 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           double y = ideal[k].y;
           if (fing[cn[k]] == 1) y = std::min(y, front);
           else if (variant >= 2) y = std::max(std::min(y, front), y - 15.0 * (variant - 1));
+          else if (forward > 0.0) y = std::min(y + forward, key.depthBackMm - 3.0);
           targets[k].y = y;
         }
       };
       double xf = 0.0;
       bool found = false;
-      for (int variant = 0; variant <= 3 && !found; ++variant) {
+      // Wider still (an octave on black keys, or with the ring finger): the hand turns a
+      // little about the vertical, so that the stretched thumb and the far finger lie along
+      // the keyboard; the turn is held over the chord and eased out around it.
+      // Last, the whole hand further in over the keys (an octave on black keys: the thumb at
+      // its black key's front, the wrist forward, the other fingers deeper on their keys).
+      constexpr double kYaws[] = {0.0, 8.0, -8.0, 16.0, -16.0};
+      constexpr int kTurned = 4 * 5, kForward = 2 * 5;
+      for (int attempt = 0; attempt < kTurned + kForward && !found; ++attempt) {
+        const bool fwd = attempt >= kTurned;
+        const int variant = fwd ? 1 : attempt % 4;
+        yaw = kYaws[fwd ? (attempt - kTurned) % 5 : attempt / 4];
+        forward = fwd ? 20.0 * (1 + (attempt - kTurned) / 5) : 0.0;
+        if (fwd) targets = ideal;
+        if (variant == 0) targets = ideal;
         if (variant > 0) {
           const std::vector<glm::dvec3> before = targets;
           shiftTargets(variant);
@@ -373,6 +392,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       }
       if (found) {
         for (std::size_t k = 0; k < cn.size(); ++k) sp[cn[k]].yMm = targets[k].y;
+        if (yaw != 0.0) yawAt.push_back({on, std::max(on, offMin), yaw, yaw, cn.front()});
+        if (forward != 0.0) {
+          const double y = w.y.value(on) + forward;
+          for (int i : cn) forwardAt.push_back({on, std::max(on, offMin), y - 0.5, y + 0.5, i});
+        }
       }
       if (!found) continue;  // beyond the hand: the reach model's ranges stand, and say so
       double loBad = xf - 100.0, loGood = xf, hiGood = xf, hiBad = xf + 100.0;
@@ -387,6 +411,23 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       replaced[ci] = 1;
       xs.push_back({on, std::max(on, offMin), lo, hi, cn.front()});
     }
+    // Chords played with the hand further in: the depth path passes there, and the strike
+    // points and lateral ranges of the other notes follow the new path.
+    if (!forwardAt.empty()) {
+      std::vector<char> moved(piece.notes.size(), 0);
+      for (const IntervalConstraint& c : forwardAt) moved[c.note] = 1;
+      std::vector<IntervalConstraint> ys = forwardAt;
+      for (const IntervalConstraint& c : depthRanges) {
+        if (c.note < 0 || !moved[c.note]) ys.push_back(c);
+      }
+      w.y = ContainedSpline(earlyRelease(std::move(ys), cfg));
+      const std::vector<StrikePoint> sp2 = strikePoints(piece, fing, side, kb, w.y, padForward);
+      for (int i : notes) {
+        if (chordOf[i] < 0 || !replaced[chordOf[i]]) sp[i] = sp2[i];
+        strikeX[i] = sp[i].xMm;
+      }
+      lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
+    }
     const double shift = refPad[2].x;
     for (IntervalConstraint c : lc) {
       if (c.note >= 0 && chordOf[c.note] >= 0 && replaced[chordOf[c.note]]) continue;
@@ -395,6 +436,15 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       xs.push_back(c);
     }
     w.x = ContainedSpline(earlyRelease(std::move(xs), cfg));
+    // The hand faces the keyboard square (within yawFreeDeg) at every other chord and note.
+    if (!yawAt.empty()) {
+      std::vector<char> turned(chords.size(), 0);
+      for (const IntervalConstraint& c : yawAt) turned[chordOf[c.note]] = 1;
+      for (std::size_t ci = 0; ci < chords.size(); ++ci) {
+        if (!turned[ci]) yawAt.push_back({chords[ci].onsetSec, chords[ci].onsetSec, -cfg.yawFreeDeg, cfg.yawFreeDeg, -1});
+      }
+      w.yaw = ContainedSpline(earlyRelease(std::move(yawAt), cfg));
+    }
   }
 
   // Height: low enough that each striking finger reaches its pressed key from where the wrist

@@ -70,6 +70,9 @@ struct MotionConfig {
   // The hand rolls toward the thumb by this much while the thumb plays (the wrist turns to let
   // the thumb pass under).
   double thumbRollDeg = 6.0;
+  // Where a wide chord turns the hand about the vertical, the other notes keep it within this
+  // of facing the keyboard square.
+  double yawFreeDeg = 2.0;
   // Share of a striking finger's sideways turn that its following neighbours take (fingers 2-5).
   double spreadCoupling = 0.45;
   // Following fingers turn their spread away from a neighbour closer than collisionMarginMm
