@@ -696,9 +696,19 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
 
   // --- frames ---
   const double blackFront = kb.config().blackFrontMm, blackHeight = kb.config().blackHeightMm;
-  // Pad height gained per radian of knuckle extension (a little less than the finger's length,
-  // so that one step lifts at least as much as needed).
-  constexpr double kLiftLeverMm = 45.0;
+  // Pad height gained per radian of knuckle extension, per finger: 60 % of the pad's horizontal
+  // distance from the knuckle (the thumb: from its base) in the reference posture, so that one
+  // step lifts at least as much as needed, for any size of hand.
+  std::array<double, kFingers> liftLeverMm{};
+  {
+    HandPose ref;
+    ref.jointDeg = hand.refPostureDeg;
+    const HandGeometry g = forwardKinematics(hand, side, ref);
+    for (int f = 0; f < kFingers; ++f) {
+      const glm::dvec3 d = g.fingers[f].padMm - g.fingers[f].jointMm[0];
+      liftLeverMm[f] = std::max(10.0, 0.6 * std::hypot(d.x, d.y));
+    }
+  }
   // Sideways movement of the nearest point of a finger per radian of spread.
   constexpr double kCollisionLeverMm = 30.0;
   const std::size_t nf = out.frameTimes.size();
@@ -779,7 +789,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       constexpr double kSoft = 2.0;
       const double lift = need >= kSoft ? need : (need > -kSoft ? (need + kSoft) * (need + kSoft) / (4 * kSoft) : 0.0);
       if (lift <= 0.0) continue;
-      p.jointDeg[f][1] -= weight * lift / kLiftLeverMm * (180.0 / M_PI);
+      p.jointDeg[f][1] -= weight * lift / liftLeverMm[f] * (180.0 / M_PI);
     }
     // Neighbouring fingers keep apart: where two capsules come closer than collisionMarginMm,
     // both turn their spread away, each by its freedom (a smooth function of the overlap and of
