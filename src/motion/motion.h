@@ -38,7 +38,7 @@ struct MotionConfig {
   // A key is held at least this long; a finger playing its next note releases at least
   // repeatLiftSec before that onset, to come back up over the key.
   double minPressSec = 0.01;
-  double repeatLiftSec = 0.02;
+  double repeatLiftSec = 0.012;
   // Fingers that are not playing keep their pads at least this far above the black-key tops.
   double clearanceMm = 2.0;
   // The wrist stands this much lower than the striking finger's reach allows at the onset, so
