@@ -29,6 +29,7 @@ struct alignas(kCacheLine) LiveInput::Shared {
   std::atomic<std::uint64_t> activeSensing{0};
   std::atomic<std::uint64_t> clock{0};
   std::atomic<std::uint64_t> truncated{0};
+  std::atomic<std::uint64_t> malformed{0};
 
   static void bump(std::atomic<std::uint64_t>& c) {
     c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);  // one writer
@@ -49,6 +50,7 @@ struct alignas(kCacheLine) LiveInput::Shared {
         break;
       case Normalised::ActiveSensing: bump(s->activeSensing); break;
       case Normalised::Clock: bump(s->clock); break;
+      case Normalised::Malformed: bump(s->malformed); break;
       case Normalised::Empty: break;
     }
   }
@@ -124,6 +126,7 @@ LiveInputStats LiveInput::stats() const {
   s.activeSensing = shared_->activeSensing.load(std::memory_order_relaxed);
   s.clock = shared_->clock.load(std::memory_order_relaxed);
   s.truncated = shared_->truncated.load(std::memory_order_relaxed);
+  s.malformed = shared_->malformed.load(std::memory_order_relaxed);
   s.reconnects = reconnects_;
   return s;
 }

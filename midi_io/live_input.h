@@ -60,6 +60,7 @@ struct LiveInputStats {
   std::uint64_t activeSensing = 0;  // 0xFE dropped
   std::uint64_t clock = 0;          // 0xF8 dropped
   std::uint64_t truncated = 0;      // SysEx cut to kMaxEventBytes
+  std::uint64_t malformed = 0;      // stray data bytes, wrong lengths: dropped
   std::uint64_t reconnects = 0;
 };
 

@@ -16,6 +16,7 @@
 #include "jack_server.h"
 #include "live_test_util.h"
 #include "midi_io/live_input.h"
+#include "midi_io/midi_output.h"
 #include "midi_io/take_journal.h"
 #include "test_support.h"
 
@@ -144,6 +145,108 @@ TEST_F(LiveJack, SendPlaysAFileIntoLiveInputWithItsTiming) {
   EXPECT_LT(t.medianMs, 3.0);
   EXPECT_LT(t.p90Ms, 10.0);
   EXPECT_LT(t.maxMs, 100.0);  // a sanity bound: a loaded machine wakes a thread late now and then
+}
+
+// --- a burst: about 1000 notes a second for 10 s, nothing lost ---------------------------------------
+TEST_F(LiveJack, ABurstOfAThousandNotesASecondForTenSecondsLosesNothing) {
+  // One step a tick (1.04 ms), a chord of two or three now and then: 12,600 notes in about 10 s.
+  const std::vector<test::FileMessage> file =
+      test::writeGeneratedSmf(dir_ / "burst.mid", 12600, 11, /*minGapTicks=*/1, /*gapSpanTicks=*/1);
+  const double spanSec = file.back().timeSec - file.front().timeSec;
+  std::size_t fileNoteOns = 0;
+  for (const test::FileMessage& m : file) fileNoteOns += (m.bytes[0] & 0xF0) == 0x90 && m.bytes[2] > 0;
+  ASSERT_EQ(fileNoteOns, 12600u);
+  ASSERT_GE(fileNoteOns / spanSec, 950.0);
+  ASSERT_GE(spanSec, 10.0);
+  EventRing ring(8192);
+  LiveInputConfig cfg = jackInput("kenban-burst");
+  cfg.listen = true;
+  LiveInput input(ring, cfg);
+  ASSERT_TRUE(input.start(LiveInput::nowNs()));
+  Consumer consumer(input, ring);
+  test::ChildProcess send;
+  ASSERT_TRUE(send.start(
+      {kenbanExe(), "send", (dir_ / "burst.mid").string(), "--port", "kenban-burst", "--api", "jack"},
+      dir_ / "send.out"));
+  ASSERT_TRUE(consumer.runUntil([&] { return !send.running(); }, 60s)) << send.output();
+  consumer.runFor(200ms);
+  ASSERT_EQ(send.wait(0ms), 0) << send.output();
+  std::cout << "[ measured ] burst: " << fileNoteOns << " notes over " << spanSec << " s ("
+            << fileNoteOns / spanSec << " a second), " << consumer.noteOns() << " note-ons and "
+            << consumer.got.size() << " of " << file.size() << " messages received, ring overflow "
+            << input.stats().overflow << "\n";
+  EXPECT_EQ(consumer.noteOns(), fileNoteOns);
+  EXPECT_EQ(consumer.got.size(), file.size());
+  EXPECT_EQ(input.stats().overflow, 0u);
+  // Every message, in order.
+  ASSERT_EQ(consumer.got.size(), file.size());
+  for (std::size_t i = 0; i < file.size(); ++i) {
+    ASSERT_EQ(consumer.got[i].bytes[1], file[i].bytes[1]) << "message " << i;
+  }
+}
+
+// --- bad bytes on the wire: dropped and counted, the notes around them all arrive ------------------
+TEST_F(LiveJack, BadBytesOnTheInputAreCountedAndTheNotesAroundThemArrive) {
+  EventRing ring(8192);
+  LiveInputConfig cfg = jackInput("kenban-bad");
+  cfg.listen = true;
+  LiveInput input(ring, cfg);
+  ASSERT_TRUE(input.start(LiveInput::nowNs()));
+  Consumer consumer(input, ring);
+  MidiOutput out;
+  MidiOutputConfig oc;
+  oc.api = MidiApi::Jack;
+  oc.clientName = "kenban-bad-bytes";
+  oc.destination = "kenban-bad";
+  const Status st = out.open(oc);
+  ASSERT_TRUE(st.ok()) << st.message();
+  consumer.runFor(100ms);
+
+  auto send = [&](std::vector<std::uint8_t> m) { ASSERT_TRUE(out.send(m).ok()); };
+  int notes = 0, malformed = 0, sysex = 0, clocks = 0;
+  for (int round = 0; round < 40; ++round) {
+    const std::uint8_t pitch = static_cast<std::uint8_t>(48 + round);
+    send({0x90, pitch, 80});
+    ++notes;
+    send({0x40});  // a stray data byte
+    send({0x90, pitch});  // a truncated note-on
+    send({0x80, pitch, 0, 5});  // one byte too many
+    send({0xB0, 0x90, 10});  // a status byte where a data byte belongs
+    malformed += 4;
+    // A SysEx flood: 12 long messages a round (cut to the event's size, flagged).
+    for (int k = 0; k < 12; ++k) {
+      std::vector<std::uint8_t> x(120, 0x11);
+      x.front() = 0xF0;
+      x.back() = 0xF7;
+      send(x);
+      ++sysex;
+    }
+    // Clock at 24 per quarter at 120 bpm: 48 a second, so 2 in each 40 ms round.
+    send({0xF8});
+    send({0xF8});
+    clocks += 2;
+    send({0x80, pitch, 0});
+    consumer.runFor(40ms);
+  }
+  consumer.runFor(300ms);
+  out.close();
+  const LiveInputStats stats = input.stats();
+  std::size_t noteOffs = 0, kept = 0;
+  for (const MidiEvent& e : consumer.got) {
+    noteOffs += e.isNoteOff() ? 1 : 0;
+    kept += e.status() == 0xF0 ? 1 : 0;
+  }
+  std::cout << "[ measured ] bad bytes: " << consumer.noteOns() << " of " << notes << " notes, "
+            << stats.malformed << " of " << malformed << " malformed counted, " << kept << " of " << sysex
+            << " SysEx kept (" << stats.truncated << " cut), " << stats.clock << " of " << clocks
+            << " clocks counted, ring overflow " << stats.overflow << "\n";
+  EXPECT_EQ(consumer.noteOns(), static_cast<std::size_t>(notes));
+  EXPECT_EQ(noteOffs, static_cast<std::size_t>(notes));
+  EXPECT_EQ(stats.malformed, static_cast<std::uint64_t>(malformed));
+  EXPECT_EQ(kept, static_cast<std::size_t>(sysex));
+  EXPECT_EQ(stats.truncated, static_cast<std::uint64_t>(sysex));
+  EXPECT_EQ(stats.clock, static_cast<std::uint64_t>(clocks));
+  EXPECT_EQ(stats.overflow, 0u);
 }
 
 // --- a corpus file, fast and from an offset: note for note ---------------------------------------------

@@ -131,8 +131,8 @@ TEST(Normalise, SensingAndClockAreDropped) {
   EXPECT_EQ(normaliseMessage(&f8, 1, 0, 0, e), Normalised::Clock);
   EXPECT_EQ(normaliseMessage(&fa, 1, 0, 0, e), Normalised::Kept);  // start is kept
   EXPECT_EQ(normaliseMessage(nullptr, 0, 0, 0, e), Normalised::Empty);
-  const unsigned char data = 0x40;  // no status byte
-  EXPECT_EQ(normaliseMessage(&data, 1, 0, 0, e), Normalised::Empty);
+  const unsigned char data = 0x40;  // no status byte: a stray data byte
+  EXPECT_EQ(normaliseMessage(&data, 1, 0, 0, e), Normalised::Malformed);
 }
 
 TEST(Normalise, LongSysExIsCutAndFlagged) {
@@ -150,6 +150,26 @@ TEST(Normalise, LongSysExIsCutAndFlagged) {
   ASSERT_EQ(normaliseMessage(gmReset, 6, 0, 0, e), Normalised::Kept);
   EXPECT_EQ(e.size, 6);
   EXPECT_FALSE(e.flags & kEventTruncated);
+}
+
+TEST(Normalise, MalformedMessagesAreDroppedAsSuch) {
+  MidiEvent e;
+  auto norm = [&](std::vector<unsigned char> m) { return normaliseMessage(m.data(), m.size(), 1, 1, e); };
+  EXPECT_EQ(norm({0x40}), Normalised::Malformed);             // a stray data byte
+  EXPECT_EQ(norm({0x40, 0x41, 0x42}), Normalised::Malformed);
+  EXPECT_EQ(norm({0x90, 60}), Normalised::Malformed);         // truncated
+  EXPECT_EQ(norm({0x90, 60, 64, 1}), Normalised::Malformed);  // too long
+  EXPECT_EQ(norm({0x90, 0xC0, 64}), Normalised::Malformed);   // a status byte as data
+  EXPECT_EQ(norm({0xC0, 5, 6}), Normalised::Malformed);       // program change has one data byte
+  EXPECT_EQ(norm({0xF4}), Normalised::Malformed);             // undefined
+  EXPECT_EQ(norm({0xF0, 1, 0x90, 0xF7}), Normalised::Malformed);
+  EXPECT_EQ(norm({}), Normalised::Empty);
+  EXPECT_EQ(norm({0xC0, 5}), Normalised::Kept);
+  EXPECT_EQ(norm({0xE0, 0, 64}), Normalised::Kept);
+  EXPECT_EQ(norm({0xF2, 1, 2}), Normalised::Kept);
+  EXPECT_EQ(norm({0xFA}), Normalised::Kept);
+  EXPECT_EQ(norm({0xF0, 1, 2, 3, 0xF7}), Normalised::Kept);
+  EXPECT_EQ(norm({0xF0, 1, 2, 3}), Normalised::Kept);  // a SysEx cut before its end byte
 }
 
 }  // namespace
