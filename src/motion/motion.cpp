@@ -797,7 +797,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // is down keeps its course.
     for (int pass = 0; pass < 2; ++pass) {
       const HandGeometry g = forwardKinematics(hand, side, p);
-      std::array<double, kFingers> turnBy{};
+      std::array<double, kFingers> turnBy{}, raiseBy{};
       bool any = false;
       for (int a = 0; a + 1 < kFingers; ++a) {
         const int b = a + 1;
@@ -818,11 +818,15 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           const double share = wq / std::max(1.0, wa + wb);
           const double turn = std::min(cfg.collisionTurnMaxDeg, share * need / kCollisionLeverMm * (180.0 / M_PI));
           turnBy[q] += (q == a ? awayA : awayB) * turn;
+          // The thumb passes under the index finger: the index also rises over it (its knuckle
+          // straightens), since turning alone cannot make room above a thumb beneath it.
+          if (a == 0 && q == 1) raiseBy[q] -= turn;
           any = true;
         }
       }
       if (!any) break;
       for (int q = 0; q < kFingers; ++q) p.jointDeg[q][0] += turnBy[q];
+      for (int q = 0; q < kFingers; ++q) p.jointDeg[q][1] += raiseBy[q];
     }
     // Following postures move with the mean spread while a stroke's offsets were solved against
     // the posture at its keyframes: keep the sum inside the joint ranges.
