@@ -45,7 +45,7 @@ find_package(nlohmann_json REQUIRED)
 # --- libraries --------------------------------------------------------------
 # kenban_core: the pure library (standard library, GLM, toml++ parsing of given text).
 # One static library per module so that a module's tests link only what it needs.
-set(KENBAN_CORE_MODULES config music keyboard hand fingering motion follow)
+set(KENBAN_CORE_MODULES config music keyboard hand fingering motion follow session)
 foreach(mod IN LISTS KENBAN_CORE_MODULES)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${mod}/*.cpp)
   add_library(kenban_${mod} STATIC ${_src})
@@ -59,6 +59,7 @@ target_link_libraries(kenban_hand PUBLIC kenban_config glm::glm)
 target_link_libraries(kenban_fingering PUBLIC kenban_music kenban_keyboard kenban_hand)
 target_link_libraries(kenban_motion PUBLIC kenban_fingering kenban_music kenban_keyboard kenban_hand glm::glm)
 target_link_libraries(kenban_follow PUBLIC kenban_music)
+target_link_libraries(kenban_session PUBLIC kenban_follow kenban_fingering kenban_motion)
 
 # Default configs embedded from config/, so that the built-in defaults are the shipped files.
 function(kenban_embed target file symbol namespace)
@@ -73,7 +74,7 @@ endfunction()
 kenban_embed(kenban_fingering ${CMAKE_SOURCE_DIR}/config/costs/speed.toml embeddedSpeedCostToml kenban)
 
 add_library(kenban_core INTERFACE)
-target_link_libraries(kenban_core INTERFACE kenban_follow kenban_motion kenban_fingering kenban_music kenban_keyboard kenban_hand kenban_config)
+target_link_libraries(kenban_core INTERFACE kenban_session kenban_follow kenban_motion kenban_fingering kenban_music kenban_keyboard kenban_hand kenban_config)
 
 # kenban_midi: Standard MIDI Files, live input (RtMidi: ALSA and JACK), USB device names and
 # hot-plug (libusb), replay of a file as a live source, the event ring, take recording.

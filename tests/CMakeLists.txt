@@ -27,6 +27,7 @@ kenban_test(test_fingering fingering kenban_fingering kenban_midi nlohmann_json:
 kenban_test(test_motion motion kenban_motion kenban_midi)
 kenban_test(test_midi_io midi_io kenban_midi)
 kenban_test(test_follow follow kenban_follow kenban_midi)
+kenban_test(test_session session kenban_session kenban_midi)
 kenban_test(test_app app kenban_app nlohmann_json::nlohmann_json)
 if(TARGET kenban AND TARGET test_app)
   add_dependencies(test_app kenban)

@@ -12,7 +12,9 @@
 
 #include "app/common.h"
 #include "app/motion_io.h"
+#include "app/live_cmd.h"
 #include "app/send_cmd.h"
+#include "app/stats_cmd.h"
 #include "fingering/match_rates.h"
 #include "music/pig.h"
 #include "music/pitch.h"
@@ -431,6 +433,10 @@ int run(int argc, char** argv) {
 
   SendArgs sendArgs;
   CLI::App* send = addSendCommand(app, sendArgs);
+  LiveArgs liveArgs;
+  CLI::App* live = addLiveCommand(app, liveArgs);
+  StatsArgs statsArgs;
+  CLI::App* stats = addStatsCommand(app, statsArgs);
 
   try {
     app.parse(argc, argv);
@@ -448,6 +454,8 @@ int run(int argc, char** argv) {
   try {
     if (*plan) return runPlan(planArgs);
     if (*send) return runSend(sendArgs);
+    if (*live) return runLive(liveArgs);
+    if (*stats) return runStats(statsArgs);
     if (*eval) {
       if (!evalArgs.corpus.empty()) {
         if (!evalArgs.files.empty()) throw InputError("eval: give either files or --corpus, not both");
