@@ -127,6 +127,10 @@ kenban_warnings(kenban_app)
 add_executable(kenban tools/kenban_main.cpp)
 target_link_libraries(kenban PRIVATE kenban_app)
 kenban_warnings(kenban)
+# The live engine's latency and endurance on the corpus performances (tools/live_figures.cpp).
+add_executable(kenban_live_figures tools/live_figures.cpp)
+target_link_libraries(kenban_live_figures PRIVATE kenban_core kenban_midi)
+kenban_warnings(kenban_live_figures)
 
 # --- tests ------------------------------------------------------------------
 if(KENBAN_TESTS)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace kenban::follow {
 
@@ -45,6 +46,7 @@ Follower::Follower(const Piece& piece, FollowSettings settings)
       score_(settings_.mode == FollowMode::FreePlay ? ExpectedScore{} : buildExpectedScore(piece, settings_.hands)),
       hmm_(score_, settings_.follower) {
   status_.assign(score_.notes.size(), NoteStatus::Pending);
+  wrongResult_.assign(score_.notes.size(), -1);
   const double s0 = settings_.loop ? settings_.loop->aSec : settings_.startScoreSec;
   const double beatSec = score_.beatLengthAt(s0);
   if (settings_.tempoBpm > 0.0) {
@@ -81,8 +83,134 @@ void Follower::start(double nowSec) {
 
 // --- notes --------------------------------------------------------------------------------------
 void Follower::push(const MatchResult& r) {
+  judgedAtSec_.push_back(r.kind == MatchKind::Missed ? r.scoreSec : followerPosition(r.timeSec));
+  earlierWrong_.push_back(-1);
   results_.push_back(r);
   eventResults_.push_back(r);
+}
+
+void Follower::revise(int index, const MatchResult& r) {
+  results_[index] = r;
+  results_[index].revised = true;
+  revisions_.push_back(results_[index]);
+  revisions_.back().revisionOf = index;
+}
+
+// An extra note counts as the wrong pitch for `expectedNote` when it was played in its place and
+// within kWrongSemitones of it (the nearest in pitch wins). Its place: with other notes of its chord
+// played, within kWrongSpreadSec of them; else where the follower then stood nearer its group (the
+// chords within nearChordsSec, a rolled chord) than the chords beyond, and within a quarter beat.
+// Only recent results are looked at, so the work is bounded.
+bool Follower::reviseExtraAsWrong(int expectedNote) {
+  constexpr int kWrongSemitones = 2;
+  constexpr int kLookBack = 64;
+  constexpr int kMaxGroup = 16;
+  constexpr double kWrongSpreadSec = 0.1;
+  const ExpectedNote& n = score_.notes[expectedNote];
+  const double near = settings_.follower.nearChordsSec;
+  int lo = n.chord;
+  int hi = n.chord;
+  while (lo > 0 && n.chord - lo < kMaxGroup && n.onsetSec - score_.chords[lo - 1].onsetSec <= near) --lo;
+  while (hi + 1 < score_.chordCount() && hi - n.chord < kMaxGroup && score_.chords[hi + 1].onsetSec - n.onsetSec <= near) ++hi;
+  const double quarter = 0.25 * score_.beatLengthAt(n.onsetSec);
+  const double before = lo > 0 ? std::min(quarter, 0.5 * (score_.chords[lo].onsetSec - score_.chords[lo - 1].onsetSec)) : quarter;
+  const double after =
+      hi + 1 < score_.chordCount() ? std::min(quarter, 0.5 * (score_.chords[hi + 1].onsetSec - score_.chords[hi].onsetSec)) : quarter;
+  const int last = static_cast<int>(results_.size()) - 1;
+  const int first = std::max(0, last - kLookBack + 1);
+  double playedFrom = 0.0;
+  double playedTo = -1.0;
+  for (int i = first; i <= last; ++i) {
+    const MatchResult& r = results_[i];
+    if (!pitchCorrect(r.kind) || r.loopPass != loopPass_ || r.chord != n.chord) continue;
+    playedFrom = playedTo < playedFrom ? r.timeSec : std::min(playedFrom, r.timeSec);
+    playedTo = std::max(playedTo, r.timeSec);
+  }
+  const bool chordPlayed = playedTo >= playedFrom;
+  int best = -1;
+  int bestDist = kWrongSemitones + 1;
+  for (int i = last; i >= first; --i) {
+    const MatchResult& r = results_[i];
+    if (r.kind != MatchKind::Extra || r.loopPass != loopPass_) continue;
+    const bool inPlace = chordPlayed ? r.timeSec >= playedFrom - kWrongSpreadSec && r.timeSec <= playedTo + kWrongSpreadSec
+                                     : judgedAtSec_[i] >= score_.chords[lo].onsetSec - before &&
+                                           judgedAtSec_[i] <= score_.chords[hi].onsetSec + after;
+    const int dist = std::abs(r.pitch - n.pitch);
+    if (inPlace && dist < bestDist) {
+      best = i;
+      bestDist = dist;
+    }
+  }
+  if (best < 0) return false;
+  MatchResult r = results_[best];
+  r.kind = MatchKind::WrongPitch;
+  r.expectedNote = expectedNote;
+  r.chord = n.chord;
+  r.bar = n.bar;
+  r.hand = n.hand;
+  r.scoreSec = n.onsetSec;
+  revise(best, r);
+  status_[expectedNote] = NoteStatus::WrongPitch;
+  wrongResult_[expectedNote] = best;
+  return true;
+}
+
+// The pitch of `expectedNote` was played within kTogetherSec of its chord's notes, yet matched
+// to the same pitch in one of the two chords before, none of whose other notes came closer to it:
+// with a repeated pitch, a note left out makes the next one look late. The match moves here and
+// the earlier note is the missed one.
+bool Follower::reviseRepeatedNote(int expectedNote, double timeSec) {
+  constexpr int kLookBack = 64;
+  constexpr double kTogetherSec = 0.1;
+  const ExpectedNote& n = score_.notes[expectedNote];
+  const int last = static_cast<int>(results_.size()) - 1;
+  const int first = std::max(0, last - kLookBack + 1);
+  const auto nearestOfChord = [&](int chord, int except, double t) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = first; i <= last; ++i) {
+      const MatchResult& r = results_[i];
+      if (i != except && pitchCorrect(r.kind) && r.loopPass == loopPass_ && r.chord == chord) {
+        best = std::min(best, std::abs(r.timeSec - t));
+      }
+    }
+    return best;
+  };
+  for (int i = last; i >= first; --i) {
+    const MatchResult& r = results_[i];
+    if (!pitchCorrect(r.kind) || r.loopPass != loopPass_ || r.pitch != n.pitch || r.expectedNote == expectedNote ||
+        r.chord >= n.chord || r.chord < n.chord - 2) {
+      continue;
+    }
+    const double here = nearestOfChord(n.chord, i, r.timeSec);
+    if (!(here <= kTogetherSec) || nearestOfChord(r.chord, i, r.timeSec) <= here) continue;
+    const int earlier = r.expectedNote;
+    MatchResult moved = r;
+    moved.kind = MatchKind::Correct;
+    moved.expectedNote = expectedNote;
+    moved.chord = n.chord;
+    moved.bar = n.bar;
+    moved.hand = n.hand;
+    moved.scoreSec = n.onsetSec;
+    moved.errorMs = 0.0;
+    moved.timed = false;
+    revise(i, moved);
+    status_[expectedNote] = NoteStatus::Correct;
+    status_[earlier] = NoteStatus::Missed;
+    const ExpectedNote& e = score_.notes[earlier];
+    MatchResult m;
+    m.kind = MatchKind::Missed;
+    m.timeSec = timeSec;
+    m.pitch = e.pitch;
+    m.expectedNote = earlier;
+    m.chord = e.chord;
+    m.bar = e.bar;
+    m.hand = e.hand;
+    m.scoreSec = e.onsetSec;
+    m.loopPass = loopPass_;
+    push(m);
+    return true;
+  }
+  return false;
 }
 
 double Follower::toleranceMs(double scoreSec, double tempo) const {
@@ -92,6 +220,7 @@ double Follower::toleranceMs(double scoreSec, double tempo) const {
 
 std::span<const MatchResult> Follower::noteOn(double timeSec, int pitch, int velocity) {
   eventResults_.clear();
+  revisions_.clear();
   played_.push_back(PlayedNote{timeSec, -1.0, pitch, velocity});
   if (!startSec_) {
     const double leadIn = leadInSec_;
@@ -115,12 +244,13 @@ std::span<const MatchResult> Follower::noteOn(double timeSec, int pitch, int vel
     resetChords(cur, prev);
     frontier_ = cur;
   }
-  if (cur >= 0 && cur - 2 >= frontier_) {
-    decideMissed(frontier_, cur - 2, timeSec);
-    frontier_ = cur - 1;
+  if (const int settled = cur >= 0 ? hmm_.settledBefore(cur) : -1; settled >= frontier_) {
+    decideMissed(frontier_, settled, timeSec);
+    frontier_ = settled + 1;
   }
 
   MatchResult r;
+  int earlierWrong = -1;  // a WrongPitch before this one meaning the same note
   r.timeSec = timeSec;
   r.pitch = pitch;
   r.velocity = velocity;
@@ -152,8 +282,19 @@ std::span<const MatchResult> Follower::noteOn(double timeSec, int pitch, int vel
     if (step.match == NoteMatch::Wrong) {
       r.kind = MatchKind::WrongPitch;
       if (status_[step.expectedNote] == NoteStatus::Pending) status_[step.expectedNote] = NoteStatus::WrongPitch;
+      earlierWrong = wrongResult_[step.expectedNote];
+      wrongResult_[step.expectedNote] = static_cast<int>(results_.size());
     } else {
       status_[step.expectedNote] = NoteStatus::Correct;
+      // The notes read as wrong in its place were extra ones: the meant note came after all.
+      for (int w = wrongResult_[step.expectedNote]; w >= 0; w = earlierWrong_[w]) {
+        if (results_[w].kind != MatchKind::WrongPitch || results_[w].expectedNote != step.expectedNote) break;
+        MatchResult x = results_[w];
+        x.kind = MatchKind::Extra;
+        x.expectedNote = -1;
+        revise(w, x);
+      }
+      wrongResult_[step.expectedNote] = -1;
       r.kind = MatchKind::Correct;
       const double due = settings_.mode == FollowMode::Wait ? step.chordStartSec : step.dueSec;
       if (std::isfinite(due)) {
@@ -167,6 +308,7 @@ std::span<const MatchResult> Follower::noteOn(double timeSec, int pitch, int vel
     }
   }
   push(r);
+  earlierWrong_.back() = earlierWrong;
   if (step.match == NoteMatch::Match && cur >= 0 &&
       (step.move == Move::Advance || step.move == Move::Skip || step.move == Move::Wrap)) {
     tempoCurve_.push_back(TempoPoint{timeSec, score_.chords[cur].onsetSec, step.tempo});
@@ -187,6 +329,7 @@ void Follower::noteOff(double timeSec, int pitch) {
 
 std::span<const MatchResult> Follower::finish(double nowSec) {
   eventResults_.clear();
+  revisions_.clear();
   const int c = hmm_.chord();
   if (c >= 0 && c >= frontier_) decideMissed(frontier_, c, nowSec);
   frontier_ = std::max(frontier_, c + 1);
@@ -215,7 +358,7 @@ void Follower::decideMissed(int fromChord, int toChord, double timeSec) {
     const ExpectedChord& ch = score_.chords[c];
     for (int k = 0; k < ch.noteCount; ++k) {
       const int i = ch.firstNote + k;
-      if (status_[i] != NoteStatus::Pending) continue;
+      if (status_[i] != NoteStatus::Pending || reviseExtraAsWrong(i) || reviseRepeatedNote(i, timeSec)) continue;
       status_[i] = NoteStatus::Missed;
       const ExpectedNote& n = score_.notes[i];
       MatchResult r;
@@ -237,6 +380,7 @@ void Follower::resetChords(int fromChord, int toChord) {
   for (int c = std::max(0, fromChord); c <= toChord && c < score_.chordCount(); ++c) {
     const ExpectedChord& ch = score_.chords[c];
     std::fill_n(status_.begin() + ch.firstNote, ch.noteCount, NoteStatus::Pending);
+    std::fill_n(wrongResult_.begin() + ch.firstNote, ch.noteCount, -1);
   }
 }
 
@@ -286,12 +430,15 @@ double Follower::followerPosition(double nowSec) const {
     if (firstDueSec_) return first - std::max(0.0, *firstDueSec_ - nowSec) / tempo;
     return first;
   }
+  // From where the player's current group of notes began (a rolled chord from its first chord),
+  // at their tempo, up to the next chord.
   const double onset = score_.chords[c].onsetSec;
+  const double anchor = std::min(onset, hmm_.anchorScoreSec());
   const int next = hmm_.nextChord(c);
   const double limit = next < 0 ? std::max(onset, score_.endSec)
                        : next <= c ? hmm_.loopBSec()
                                    : score_.chords[next].onsetSec;
-  return std::clamp(onset + (nowSec - hmm_.chordStartSec()) / tempo, onset, limit);
+  return std::clamp(anchor + (nowSec - hmm_.anchorSec()) / tempo, anchor, limit);
 }
 
 double Follower::timelinePosition(double nowSec) const {

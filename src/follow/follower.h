@@ -15,7 +15,14 @@
 // toleranceBeats of a beat, clamped to [minToleranceMs, maxToleranceMs] (±¼ beat within 80..250 ms).
 // Due times: Follow predicts each chord from the player's own tempo; PlayAlong from the timeline;
 // Wait measures a chord's notes from its first played note (the player may wait freely).
-// A note is Missed once the player has moved two chords past it (or jumped away, or finish()).
+// A note is Missed once the player has moved two chords past it, and past the chords near it in
+// the score whose notes may come in any order (or jumped away, or finish()).
+// Wrong and extra are told apart by what follows, so a judgement may be revised once: a note read
+// as a wrong pitch for a note that is then played after all was an extra note; an extra note
+// played where a note then goes missed, and near its pitch, was that note played wrong (it is not
+// reported Missed); a note about to be Missed whose pitch was played, among the notes of its chord,
+// but taken for the same pitch in the chord before, was that note (the one before is then the
+// missed one). results() always holds the latest judgements; revisions() the changes.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -79,6 +86,8 @@ struct MatchResult {
   double errorMs = 0.0;     // onset minus due time, for pitch-correct notes with a due time, else 0
   bool timed = false;       // errorMs is meaningful
   int loopPass = 0;         // how many times the loop had wrapped
+  bool revised = false;     // changed after it was first reported (see Follower::revisions())
+  int revisionOf = -1;      // in Follower::revisions(): the index in results() it replaces
 };
 
 enum class NoteStatus : std::uint8_t { Pending, Correct, WrongPitch, Missed };
@@ -144,12 +153,18 @@ class Follower {
   const std::vector<NoteStatus>& noteStatus() const { return status_; }  // per expected note
   bool chordSatisfied(int chord) const;  // by the wait strictness
   const std::vector<MatchResult>& results() const { return results_; }   // the whole take
+  // Earlier judgements that the latest noteOn() or finish() revised (each with revisionOf set);
+  // results() already holds them. Valid until the next call.
+  std::span<const MatchResult> revisions() const { return revisions_; }
   const std::vector<TempoPoint>& tempoCurve() const { return tempoCurve_; }
   const std::vector<PlayedNote>& played() const { return played_; }
   const ScoreFollower& hmm() const { return hmm_; }
 
  private:
   void push(const MatchResult& r);
+  void revise(int index, const MatchResult& r);
+  bool reviseExtraAsWrong(int expectedNote);  // for a note about to be Missed
+  bool reviseRepeatedNote(int expectedNote, double timeSec);  // for a note about to be Missed
   void decideMissed(int fromChord, int toChord, double timeSec);  // inclusive, in playing order
   void resetChords(int fromChord, int toChord);
   int chordOfTake() const;  // the first chord of the take (loop A, or startScoreSec)
@@ -175,6 +190,10 @@ class Follower {
   std::vector<NoteStatus> status_;
   std::vector<MatchResult> results_;
   std::vector<MatchResult> eventResults_;
+  std::vector<MatchResult> revisions_;
+  std::vector<int> wrongResult_;  // per expected note: the results_ index of the latest WrongPitch meaning it
+  std::vector<int> earlierWrong_;  // per result: the WrongPitch before it meaning the same note, or -1
+  std::vector<double> judgedAtSec_;  // per result: the follower's score position when it was made
   std::vector<TempoPoint> tempoCurve_;
   std::vector<PlayedNote> played_;
 };

@@ -51,15 +51,14 @@ int ScoreFollower::unplayed(int chord, std::uint64_t mask) const {
 }
 
 // --- emission -----------------------------------------------------------------------------------
-ScoreFollower::Emission ScoreFollower::emit(int chord, std::uint64_t mask, int prevChord,
-                                            std::uint64_t prevMask, int pitch) const {
+ScoreFollower::Emission ScoreFollower::emit(const Hyp& h, int chord, int pitch) const {
   const ExpectedChord& c = score_.chords[chord];
   bool repeat = false;
   int nearest = -1;
   int nearestDist = 1 << 20;
   for (int k = 0; k < c.noteCount; ++k) {
     const int p = score_.notes[c.firstNote + k].pitch;
-    const bool done = played(mask, k);
+    const bool done = played(h.mask, k);
     if (p == pitch) {
       if (!done) return {0.0, NoteMatch::Match, chord, k};
       repeat = true;
@@ -68,16 +67,46 @@ ScoreFollower::Emission ScoreFollower::emit(int chord, std::uint64_t mask, int p
       nearest = k;
     }
   }
-  if (prevChord >= 0) {
-    const ExpectedChord& pc = score_.chords[prevChord];
+  if (h.prevChord >= 0) {
+    const ExpectedChord& pc = score_.chords[h.prevChord];
+    const bool near = scoreDelta(h.prevChord, chord) <= options_.nearChordsSec;
     for (int k = 0; k < pc.noteCount; ++k) {
-      if (score_.notes[pc.firstNote + k].pitch == pitch && !played(prevMask, k)) {
-        return {options_.leftoverLogP, NoteMatch::Leftover, prevChord, k};
+      if (score_.notes[pc.firstNote + k].pitch == pitch && !played(h.prevMask, k)) {
+        return {near ? options_.leftoverNearLogP : options_.leftoverLogP, NoteMatch::Leftover, h.prevChord, k};
       }
     }
   }
-  if (repeat || nearest < 0) return {options_.extraLogP, NoteMatch::Extra, chord, -1};
-  return {nearestDist <= 2 ? options_.wrongNearLogP : options_.wrongLogP, NoteMatch::Wrong, chord, nearest};
+  for (int i = 0; i < h.olderCount; ++i) {
+    const ExpectedNote& n = score_.notes[h.older[i]];
+    if (n.pitch == pitch) return {options_.leftoverNearLogP, NoteMatch::Leftover, n.chord, h.older[i] - score_.chords[n.chord].firstNote, i};
+  }
+  // A wrong pitch is read only where it is likelier than an extra note.
+  const double wrong = nearestDist <= 2 ? options_.wrongNearLogP : options_.wrongLogP;
+  if (repeat || nearest < 0 || wrong <= options_.extraLogP) return {options_.extraLogP, NoteMatch::Extra, chord, -1};
+  return {wrong, NoteMatch::Wrong, chord, nearest};
+}
+
+void ScoreFollower::carryOlder(Hyp& to, const Hyp& from, int p, int j, int newPrev) const {
+  to.olderCount = 0;
+  const auto near = [&](int chord) { return chord != j && scoreDelta(chord, j) <= options_.nearChordsSec; };
+  const auto keep = [&](int note) {
+    const ExpectedNote& n = score_.notes[note];
+    if (n.chord == newPrev || !near(n.chord) || to.olderCount >= kMaxOlder) return;
+    to.older[to.olderCount++] = note;
+  };
+  for (int i = 0; i < from.olderCount; ++i) keep(from.older[i]);
+  const auto keepUnplayed = [&](int chord, std::uint64_t mask) {
+    if (chord < 0 || chord == newPrev || !near(chord)) return;
+    const ExpectedChord& c = score_.chords[chord];
+    for (int k = 0; k < c.noteCount; ++k) {
+      if (!played(mask, k)) keep(c.firstNote + k);
+    }
+  };
+  if (from.prevChord != p) keepUnplayed(from.prevChord, from.prevMask);
+  keepUnplayed(p, from.mask);
+  // The chords skipped between p and j, all of whose notes are unplayed.
+  int c = nextChord(p);
+  for (int k = 0; k < options_.maxSkipChords && c >= 0 && c != j && c != p; ++k, c = nextChord(c)) keepUnplayed(c, 0);
 }
 
 void ScoreFollower::applyEmission(Hyp& h, int chord, const Emission& e, double /*timeSec*/) const {
@@ -96,11 +125,18 @@ void ScoreFollower::applyEmission(Hyp& h, int chord, const Emission& e, double /
       s.chordStartSec = h.chordStartSec;
       break;
     case NoteMatch::Leftover:
-      h.prevMask |= bit(e.k);
       s.expectedNote = score_.chords[e.chord].firstNote + e.k;
       s.noteChord = e.chord;
-      s.dueSec = h.prevDueSec;
-      s.chordStartSec = h.prevStartSec;
+      if (e.older >= 0) {
+        // A note of an earlier chord of a rolled or spread group: not timed on its own.
+        h.older[e.older] = h.older[--h.olderCount];
+        s.dueSec = kNaN;
+        s.chordStartSec = kNaN;
+      } else {
+        h.prevMask |= bit(e.k);
+        s.dueSec = h.prevDueSec;
+        s.chordStartSec = h.prevStartSec;
+      }
       break;
     case NoteMatch::Extra:
       s.dueSec = kNaN;
@@ -203,6 +239,19 @@ void ScoreFollower::clearLoop() {
   rebuildWindow();
 }
 
+int ScoreFollower::settledBefore(int chord) const {
+  constexpr int kMaxSteps = 16;
+  int d = chord - 2;
+  for (int k = 0; k < kMaxSteps && d >= 0 && d < chord && scoreDelta(d, chord) <= options_.nearChordsSec; ++k) --d;
+  return d;
+}
+
+double ScoreFollower::anchorScoreSec() const {
+  return bestChord_ >= 0 ? hyps_[bestChord_].anchorScoreSec : score_.chords[startChord_].onsetSec;
+}
+
+double ScoreFollower::anchorSec() const { return bestChord_ >= 0 ? hyps_[bestChord_].anchorSec : start_.chordStartSec; }
+
 double ScoreFollower::chordStartSec() const {
   return bestChord_ >= 0 ? hyps_[bestChord_].chordStartSec : start_.chordStartSec;
 }
@@ -245,18 +294,40 @@ FollowStep ScoreFollower::noteOn(double timeSec, int pitch) {
 
     // Stay: another note of the chord, or an extra one.
     if (const Hyp& h = hyps_[j]; h.logp > kNone) {
-      const Emission e = emit(j, h.mask, h.prevChord, h.prevMask, pitch);
+      const Emission e = emit(h, j, pitch);
       Hyp c = h;
-      const double late = std::max(0.0, t - h.chordStartSec - options_.chordSpreadSec) / options_.chordSpreadScaleSec;
-      c.logp = h.logp + e.logp - wt * std::min(options_.timingCapCost, late * late);
-      applyEmission(c, j, e, t);
+      // An extra note may come at any time; the chord's own notes should come together, and
+      // closer than the interval to the next chord (in a fast run a late note is the next one).
+      double spread = options_.chordSpreadSec;
+      double scale = options_.chordSpreadScaleSec;
+      if (const int next = nextChord(j); next >= 0 && next != j) {
+        const double ioi = h.tempo * scoreDelta(j, next);
+        spread = std::min(spread, 0.4 * ioi);
+        scale = std::max(1e-3, std::min(scale, 0.5 * ioi));
+      }
+      const double late = e.match == NoteMatch::Extra ? 0.0 : std::max(0.0, t - h.chordStartSec - spread) / scale;
+      Emission use = e;
+      double timing = std::min(options_.timingCapCost, late * late);
+      if (e.match == NoteMatch::Wrong && e.logp - wt * timing < options_.extraLogP) {
+        use = Emission{options_.extraLogP, NoteMatch::Extra, j, -1};  // too late for a note of the chord
+        timing = 0.0;
+      }
+      c.logp = h.logp + use.logp - wt * timing;
+      applyEmission(c, j, use, t);
       c.step.move = Move::Stay;
       candidate(best, c);
     }
 
     // Advance from the chord before, or skip the chords between.
     int p = j;
+    double skipLogP = 0.0;  // of the chords skipped between p and j
+    double anchorScore = score_.chords[j].onsetSec;  // the earliest near chord skipped, else j
     for (int k = 1; k <= options_.maxSkipChords + 1; ++k) {
+      if (k > 1) {
+        const bool near = scoreDelta(p, j) <= options_.nearChordsSec;
+        skipLogP += near ? options_.skipNearLogP : options_.skipLogP;
+        if (near) anchorScore = score_.chords[p].onsetSec;
+      }
       p = prevChord(p);
       if (p < 0 || p == j) break;
       const Hyp& s = hyps_[p];
@@ -280,10 +351,15 @@ FollowStep ScoreFollower::noteOn(double timeSec, int pitch) {
       c.prevMask = skipped == 0 ? s.mask : 0;
       c.prevDueSec = skipped == 0 ? s.dueSec : kNaN;
       c.prevStartSec = skipped == 0 ? s.chordStartSec : t;
-      const Emission e = emit(j, 0, c.prevChord, c.prevMask, pitch);
-      c.logp = s.logp + skipped * options_.skipLogP + unplayed(p, s.mask) * options_.unplayedLogP -
-               wt * timing + e.logp;
-      if (options_.adaptTempo && !fixed_ && e.match == NoteMatch::Match && ds > 1e-6) {
+      carryOlder(c, s, p, j, c.prevChord);
+      const Emission e = emit(c, j, pitch);
+      c.logp = s.logp + skipLogP + unplayed(p, s.mask) * options_.unplayedLogP - wt * timing + e.logp;
+      // Near chords played together are one gesture: its start stays the anchor, and the tiny
+      // interval between them says nothing of the tempo.
+      const bool together = ds <= options_.nearChordsSec && t - s.chordStartSec <= options_.chordSpreadSec;
+      c.anchorScoreSec = together ? s.anchorScoreSec : anchorScore;
+      c.anchorSec = together ? s.anchorSec : t;
+      if (options_.adaptTempo && !fixed_ && e.match == NoteMatch::Match && ds > 1e-6 && !together) {
         const double inst = std::clamp((t - s.chordStartSec) / ds, s.tempo * 0.5, s.tempo * 2.0);
         const double alpha = std::min(0.5, ds / options_.tempoMemoryScoreSec);
         c.tempo = std::clamp(s.tempo + alpha * (inst - s.tempo), options_.minTempo, options_.maxTempo);
@@ -310,11 +386,13 @@ FollowStep ScoreFollower::noteOn(double timeSec, int pitch) {
           timing = absoluteCost(t - due);
         }
         c.chordStartSec = t;
+        c.anchorScoreSec = score_.chords[j].onsetSec;
+        c.anchorSec = t;
         c.dueSec = due;
         c.prevChord = j != startChord_ ? prevChord(j) : -1;
         c.prevDueSec = kNaN;
         c.prevStartSec = t;
-        const Emission e = emit(j, 0, c.prevChord, 0, pitch);
+        const Emission e = emit(c, j, pitch);
         c.logp = start_.logp + d * options_.skipLogP - wt * timing + e.logp;
         applyEmission(c, j, e, t);
         c.step.move = d > 0 ? Move::Skip : Move::Advance;
@@ -324,7 +402,7 @@ FollowStep ScoreFollower::noteOn(double timeSec, int pitch) {
 
     // A jump from the best path to anywhere in the window, landing on a right note (a jump that
     // lands on a wrong one never explains the notes better than staying).
-    if (bestOld && bestOldChord != j && emit(j, 0, -1, 0, pitch).match == NoteMatch::Match) {
+    if (bestOld && bestOldChord != j && emit(Hyp{}, j, pitch).match == NoteMatch::Match) {
       Hyp c;
       c.tempo = bestOld->tempo;
       double timing = options_.timingCapCost;
@@ -334,10 +412,12 @@ FollowStep ScoreFollower::noteOn(double timeSec, int pitch) {
         timing = absoluteCost(t - due);
       }
       c.chordStartSec = t;
+      c.anchorScoreSec = score_.chords[j].onsetSec;
+      c.anchorSec = t;
       c.dueSec = due;
       c.prevDueSec = kNaN;
       c.prevStartSec = t;
-      const Emission e = emit(j, 0, -1, 0, pitch);
+      const Emission e = emit(c, j, pitch);
       const bool restart = j - (looping() ? loopFirst_ : 0) < options_.restartChords || j - startChord_ < options_.restartChords;
       const int length = restart ? 0 : std::abs(j - (bestOldChord >= 0 ? bestOldChord : startChord_));
       c.logp = bestOld->logp + options_.jumpLogP + length * options_.jumpPerChordLogP - wt * timing + e.logp;

@@ -11,16 +11,20 @@
 //    in the window (jumpLogP: a jump back of several bars, a restart, a jump ahead). Leaving a
 //    chord with notes unplayed costs unplayedLogP per note.
 //  - The note's pitch is then scored against the state: an unplayed note of the chord (0), an
-//    unplayed note of the chord before (a late note of it, leftoverLogP), a note already played
-//    or nothing left to play (extra), another pitch (wrong, cheaper within 2 semitones).
+//    unplayed note of the chord before (a late note of it, leftoverLogP) or of a chord a little
+//    earlier in the score (nearChordsSec: the notes of a rolled chord or of two hands slightly
+//    apart come in any order), a note already played or nothing left to play (extra), another
+//    pitch (wrong, cheaper within 2 semitones).
 //  - Timing: the log ratio of the played to the expected inter-onset interval (expected from the
 //    path's tempo), or, against a fixed timeline, the onset's distance from its due time; notes
 //    of one chord should come close together. Each term is capped, so a pause is no catastrophe.
 //  - Tempo (performance seconds per score second) is smoothed per path over about
 //    tempoMemoryScoreSec of score.
-// Work per note is O(window x (maxSkipChords + 3) x chord size), independent of the piece length.
+// Work per note is O(window x (maxSkipChords + 3) x (chord size + kMaxOlder)), independent of the
+// piece length.
 // In a loop the chords of the loop form a cycle: its last chord advances to its first.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -43,7 +47,13 @@ struct FollowerOptions {
                                     // nearer wins (the restart chords are exempt)
   double unplayedLogP = -0.7;   // per note left unplayed when a path leaves its chord
   double leftoverLogP = -1.0;   // a note of the chord before, played after this one began
-  double wrongNearLogP = -4.5;  // a wrong pitch within 2 semitones of an unplayed one
+  // Chords closer than this in the score (a rolled chord written out, the hands a little apart)
+  // are often played together in any order: skipping one costs skipNearLogP, and its unplayed notes
+  // stay playable, at leftoverNearLogP, while the path is within this distance of them.
+  double nearChordsSec = 0.15;
+  double skipNearLogP = -0.5;
+  double leftoverNearLogP = -0.3;
+  double wrongNearLogP = -3.5;  // a wrong pitch within 2 semitones of an unplayed one
   double wrongLogP = -5.5;      // another wrong pitch
   double extraLogP = -4.0;      // an inserted note: a repeat, or the chord had nothing left
   double pruneLogP = -30.0;     // hypotheses this far below the best are dropped
@@ -122,11 +132,18 @@ class ScoreFollower {
   int chord() const { return bestChord_; }               // -1 before the first note
   int startChord() const { return startChord_; }
   double chordStartSec() const;                          // when the current chord's first note came
+  // The score time and performance time the player's current group of notes began at: the
+  // current chord, or the earliest of the near chords played together with it.
+  double anchorScoreSec() const;
+  double anchorSec() const;
   double tempo() const;                                  // the best path's tempo
   bool notePlayedInPath(int expectedNote) const;         // by the best path (its chord and the one before)
   // The chord after / before `chord` in playing order (a loop wraps); -1 at the ends.
   int nextChord(int chord) const;
   int prevChord(int chord) const;
+  // The latest chord before `chord` whose unplayed notes no path at `chord` can still take: two
+  // chords back, or further while the chords between lie within nearChordsSec (-1: none).
+  int settledBefore(int chord) const;
   // Score seconds from chord i to a later chord j in playing order (across the loop's wrap).
   double scoreDelta(int i, int j) const;
   double loopASec() const { return loopASec_; }
@@ -135,6 +152,7 @@ class ScoreFollower {
 
  private:
   static constexpr double kNone = -std::numeric_limits<double>::infinity();
+  static constexpr int kMaxOlder = 8;  // bounds the work per note in dense rolled chords
   struct Hyp {
     double logp = kNone;
     double chordStartSec = 0.0;  // the first note of this chord
@@ -142,19 +160,30 @@ class ScoreFollower {
     double prevDueSec = 0.0;
     double prevStartSec = 0.0;
     double tempo = 1.0;
+    // Where the player's group of notes began: a chord reached with near chords played together
+    // (a rolled chord) is heard from the earliest of them.
+    double anchorScoreSec = 0.0;
+    double anchorSec = 0.0;
     std::uint64_t mask = 0;      // notes of this chord played (bit k: the chord's k-th note)
     int prevChord = -1;          // the chord before, whose unplayed notes may still come
     std::uint64_t prevMask = 0;
+    // Unplayed notes (ExpectedScore::notes) of chords before prevChord, within nearChordsSec.
+    std::array<int, kMaxOlder> older{};
+    int olderCount = 0;
     FollowStep step;
   };
   struct Emission {
     double logp = 0.0;
     NoteMatch match = NoteMatch::Extra;
     int chord = -1;
-    int k = -1;  // note within `chord`
+    int k = -1;      // note within `chord`
+    int older = -1;  // Hyp::older index of a late note of an earlier chord
   };
 
-  Emission emit(int chord, std::uint64_t mask, int prevChord, std::uint64_t prevMask, int pitch) const;
+  Emission emit(const Hyp& h, int chord, int pitch) const;
+  // The older notes of a path that advances from `from` (its chord `p`) to chord j, whose chord
+  // before is newPrev: what stays playable within nearChordsSec of j.
+  void carryOlder(Hyp& to, const Hyp& from, int p, int j, int newPrev) const;
   void applyEmission(Hyp& h, int chord, const Emission& e, double timeSec) const;
   double ioiCost(double playedSec, double expectedSec) const;
   double absoluteCost(double deviationSec) const;

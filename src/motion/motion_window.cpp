@@ -14,9 +14,6 @@ double ease(double u) {
   return u * u * (3.0 - 2.0 * u);
 }
 
-// Frames kept behind the window's start (the renderer may still draw the hand "now").
-constexpr double kKeepBehindSec = 1.0;
-
 }  // namespace
 
 MotionWindow::MotionWindow(const Keyboard& keyboard, const HandModel& hand, MotionConfig config,
@@ -52,60 +49,60 @@ void MotionWindow::update(const Piece& piece, std::span<const int> fingers, doub
   if (winLast < winFirst) return;
   const long newFirst = m.frameTimes.empty() ? winFirst : std::lround(m.frameTimes.front() * fps);
   const long newLast = newFirst + static_cast<long>(m.frameTimes.size()) - 1;
-  // Keep what lies behind the window (up to kKeepBehindSec) and what lies ahead of it.
-  const long keepFrom = std::max(firstFrame_, static_cast<long>(std::floor((fromSec - kKeepBehindSec) * fps)));
-  const long oldLast = firstFrame_ + static_cast<long>(right_.size()) - 1;
+  // In place: the frames stay where they are; the window's frames are replaced (blended at its
+  // seam and end), and the store grows at either end as needed, the hands resting there.
+  if (right_.empty() && m.frameTimes.empty()) return;  // nothing planned yet, nothing to rest on
+  const long first0 = right_.empty() ? winFirst : std::min(firstFrame_, winFirst);
+  const long hiNeeded = std::max(newLast, winLast);
   const bool hadFrames = !right_.empty();
-  if (!hadFrames && m.frameTimes.empty()) return;  // nothing planned yet, nothing to rest on
-  const long outFirst = hadFrames ? std::min(keepFrom, winFirst) : winFirst;
-  const long outLast = hadFrames ? std::max({oldLast, newLast, winLast}) : std::max(newLast, winLast);
-  std::vector<std::array<double, kPoseParams>> outR(outLast - outFirst + 1), outL(outLast - outFirst + 1);
-  auto oldAt = [&](const std::vector<std::array<double, kPoseParams>>& v, long k) -> const std::array<double, kPoseParams>* {
-    if (!hadFrames || k < firstFrame_ || k > oldLast) return nullptr;
-    return &v[static_cast<std::size_t>(k - firstFrame_)];
-  };
+  const long oldLast = hadFrames ? firstFrame_ + static_cast<long>(right_.size()) - 1 : winFirst - 1;
   for (int h = 0; h < 2; ++h) {
-    const std::vector<std::array<double, kPoseParams>>& old = h == 0 ? right_ : left_;
+    std::deque<std::array<double, kPoseParams>>& st = h == 0 ? right_ : left_;
     const HandMotion& nm = h == 0 ? m.right : m.left;
     const bool oldUsed = h == 0 ? rightUsed_ : leftUsed_;
-    std::vector<std::array<double, kPoseParams>>& out = h == 0 ? outR : outL;
-    for (long k = outFirst; k <= outLast; ++k) {
+    // Grow: before the first frame the hand is where it first is, after the last where it last is.
+    const std::array<double, kPoseParams> first = hadFrames ? st.front() : (nm.used ? nm.frames.front() : std::array<double, kPoseParams>{});
+    const std::array<double, kPoseParams> last = hadFrames ? st.back() : (nm.used ? nm.frames.back() : std::array<double, kPoseParams>{});
+    for (long k = (hadFrames ? firstFrame_ : winFirst); k > first0; --k) st.push_front(first);
+    while (static_cast<long>(st.size()) < hiNeeded - first0 + 1) st.push_back(last);
+    if (!nm.used) continue;  // no notes of this hand in the window: it keeps its frames
+    for (long k = std::max(winFirst, newFirst); k <= std::min(winLast, newLast); ++k) {
       const double t = static_cast<double>(k) / fps;
-      const auto* o = oldUsed ? oldAt(old, k) : nullptr;
-      const bool inNew = k >= newFirst && k <= newLast && nm.used;
-      std::array<double, kPoseParams>& dst = out[static_cast<std::size_t>(k - outFirst)];
-      if (!inNew) {
-        // Outside the new plan, or the hand has no notes in it: the earlier frames stand, and a
-        // hand with no notes ahead rests where it last was.
-        if (o) {
-          dst = *o;
-        } else if (oldUsed && hadFrames && k > oldLast) {
-          dst = old.back();
-        } else if (nm.used && k > newLast) {
-          dst = nm.frames.back();
-        } else if (nm.used && k < newFirst) {
-          dst = nm.frames.front();
-        } else {
-          dst = {};
-        }
+      std::array<double, kPoseParams>& dst = st[static_cast<std::size_t>(k - first0)];
+      const std::array<double, kPoseParams>& n = nm.frames[static_cast<std::size_t>(k - newFirst)];
+      const bool hadOld = oldUsed && hadFrames && k >= firstFrame_ && k <= oldLast;
+      if (!hadOld) {
+        dst = n;
         continue;
       }
-      const std::array<double, kPoseParams>& n = nm.frames[static_cast<std::size_t>(k - newFirst)];
-      if (!o || t >= seamSec + window_.blendSec) {
+      // The new plan's weight: it rises over blendSec after the seam, and where earlier frames go
+      // on after the window, it falls back to them over blendSec before the window's end.
+      double u = t < seamSec ? 0.0 : ease((t - seamSec) / window_.blendSec);
+      if (oldLast > winLast) u *= ease((toSec - t) / window_.blendSec);
+      if (u >= 1.0) {
         dst = n;
-      } else if (t < seamSec) {
-        dst = *o;
-      } else {
-        const double u = ease((t - seamSec) / window_.blendSec);
-        for (int c = 0; c < kPoseParams; ++c) dst[c] = (1.0 - u) * (*o)[c] + u * n[c];
+      } else if (u > 0.0) {
+        for (int c = 0; c < kPoseParams; ++c) dst[c] = (1.0 - u) * dst[c] + u * n[c];
       }
     }
+    // A hand planned for the first time rests, after its plan, where the plan leaves it.
+    if (!oldUsed) {
+      for (long k = newLast + 1; k <= first0 + static_cast<long>(st.size()) - 1; ++k) st[static_cast<std::size_t>(k - first0)] = nm.frames.back();
+      for (long k = first0; k < newFirst; ++k) st[static_cast<std::size_t>(k - first0)] = nm.frames.front();
+    }
   }
-  right_ = std::move(outR);
-  left_ = std::move(outL);
-  firstFrame_ = outFirst;
+  firstFrame_ = first0;
   rightUsed_ = rightUsed_ || m.right.used;
   leftUsed_ = leftUsed_ || m.left.used;
+}
+
+void MotionWindow::forget(double beforeSec) {
+  const long k = static_cast<long>(std::floor(beforeSec * config_.fps));
+  if (right_.empty() || k <= firstFrame_) return;
+  const long drop = std::min(k - firstFrame_, static_cast<long>(right_.size()) - 1);
+  right_.erase(right_.begin(), right_.begin() + drop);
+  left_.erase(left_.begin(), left_.begin() + drop);
+  firstFrame_ += drop;
 }
 
 // --- reading frames -------------------------------------------------------------------------------

@@ -6,9 +6,12 @@
 // Each update plans the notes around [fromSec, toSec] (with a little context on either side, so
 // that the trajectories are the ones a whole-piece plan would give there) and replaces the
 // frames from the seam on: up to the seam the frames already planned stay; over blendSec after
-// it the old and new frames are blended with a C1 weight; after that the new plan stands.
+// it the old and new frames are blended with a C1 weight; after that the new plan stands, up to
+// blendSec before the window's end, where it blends back into frames planned beyond the window.
+// Frames stay until forget() drops them.
 #pragma once
 
+#include <deque>
 #include <span>
 #include <vector>
 
@@ -41,6 +44,9 @@ class MotionWindow {
   void update(const Piece& piece, std::span<const int> fingers, double fromSec, double toSec,
               double seamSec);
 
+  // Drops the frames before beforeSec (behind the player), keeping at least the last one.
+  void forget(double beforeSec);
+
   // The frames of [fromSec, toSec] that have been planned (empty where none).
   MotionSnapshot snapshot(double fromSec, double toSec) const;
 
@@ -57,7 +63,7 @@ class MotionWindow {
   MotionConfig config_;
   MotionWindowConfig window_;
   long firstFrame_ = 0;  // grid index of frames_[0]
-  std::vector<std::array<double, kPoseParams>> right_, left_;
+  std::deque<std::array<double, kPoseParams>> right_, left_;  // O(1) to forget the oldest
   bool rightUsed_ = false, leftUsed_ = false;
 };
 

@@ -113,6 +113,15 @@ Session::Session(std::optional<Piece> piece, SessionSettings settings, const Key
     const Hand h = piece_.notes[i].hand;
     if (h == Hand::Right || h == Hand::Left) notesByHand_[h == Hand::Right ? 0 : 1].push_back(i);
   }
+  // The motion of the whole piece is planned once, with the offline fingering (which the window
+  // plan agrees with almost everywhere); as the player goes, only stretches whose fingers then
+  // differ are planned again, so a played note never waits on a motion plan.
+  if (motion_) {
+    motionFingers_ = planFingering(piece_, keyboard_, hand_, planOptions_).finger;
+    double end = 0.0;
+    for (const Note& n : piece_.notes) end = std::max(end, n.offsetSec);
+    motion_->update(piece_, motionFingers_, 0.0, end + settings_.motion.releaseSec + 0.1, 0.0);
+  }
   for (std::vector<int>& v : notesByHand_) {
     std::stable_sort(v.begin(), v.end(), [&](int a, int b) {
       return piece_.notes[a].onsetSec < piece_.notes[b].onsetSec;
@@ -386,11 +395,32 @@ void Session::updateMotion(double nowSec, bool force) {
     return;
   }
   const double pos = follower_->state(nowSec).positionSec;
-  if (!force && !fingersDirty_ && std::fabs(pos - lastMotionPos_) < settings_.motionStepSec) return;
-  motion_->update(piece_, fingers_, pos, pos + settings_.lookAheadSec, pos);
-  lastMotionPos_ = pos;
-  lastMotionNow_ = nowSec;
+  // Frames behind the player are not shown again.
+  const bool moved = pos - lastMotionPos_ >= settings_.motionStepSec;
+  if (moved) {
+    motion_->forget(pos - 1.0);
+    lastMotionPos_ = pos;
+  }
+  if (!force && !fingersDirty_ && !moved) return;
   fingersDirty_ = false;
+  // The notes within the look-ahead whose planned finger now differs from the motion's: their
+  // stretch (from their strokes' start to their release) is planned again, from the player's
+  // position on. Beyond the look-ahead the window's far end is still unsettled (it is planned
+  // without the notes after it); those notes are compared when the player comes near them.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const double horizon = pos + settings_.lookAheadSec;
+  for (std::size_t i = 0; i < fingers_.size(); ++i) {
+    const Note& n = piece_.notes[i];
+    if (fingers_[i] == 0 || fingers_[i] == motionFingers_[i] || n.offsetSec < pos || n.onsetSec > horizon) continue;
+    motionFingers_[i] = fingers_[i];
+    lo = std::min(lo, n.onsetSec);
+    hi = std::max(hi, n.offsetSec);
+  }
+  if (lo > hi) return;
+  const double from = std::max(pos, lo - settings_.motion.leadSec - settings_.motionWindow.blendSec);
+  const double to = hi + settings_.motion.releaseSec + settings_.motionWindow.blendSec;
+  motion_->update(piece_, motionFingers_, from, to, from);
+  lastMotionNow_ = nowSec;
 }
 
 // --- reports and snapshots -------------------------------------------------------------------------

@@ -188,6 +188,7 @@ class Session {
   double lastMotionPos_ = -1e9;
   double lastMotionNow_ = -1e9;
   double freeSeamSec_ = 1e300;  // free play: the earliest onset whose motion changed since the update
+  std::vector<int> motionFingers_;  // score modes: the fingers the motion was planned with
   int reanchors_ = 0;
   int playedNotes_ = 0;
   follow::AccuracyCounts overall_, rightCounts_, leftCounts_;

@@ -15,8 +15,7 @@
 
 #include "follow/follower.h"
 #include "follow/take_stats.h"
-#include "midi_io/smf.h"
-#include "music/hand_split.h"
+#include "follow_corpus.h"
 #include "test_support.h"
 
 namespace kenban::follow {
@@ -25,61 +24,12 @@ namespace {
 namespace fs = std::filesystem;
 
 // --- helpers ------------------------------------------------------------------------------------
-struct Event {
-  double timeSec = 0.0;
-  bool on = true;
-  int pitch = 60;
-  int velocity = 64;
-};
-
-struct Case {
-  std::string name;
-  fs::path dir;
-  std::string performance;  // file stem, e.g. "Shi05M"
-};
-
-const std::vector<Case>& cases() {
-  static const std::vector<Case> c = {
-      {"bach_846", "performances/asap/Bach/Prelude/bwv_846", "Shi05M"},
-      {"chopin_10_3", "performances/asap/Chopin/Etudes_op_10/3", "SunMeiting08"},
-      {"mozart_11_3", "performances/asap/Mozart/Piano_Sonatas/11-3", "Stahievitch02"},
-  };
-  return c;
-}
-
-Piece readPiece(const fs::path& p) {
-  auto r = midi::readSmfFile(p);
-  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().toString());
-  if (!r.ok()) return {};
-  Piece piece = midi::smfToPiece(*r);
-  assignHands(piece);
-  return piece;
-}
-
-std::vector<Event> eventsOf(const Piece& perf) {
-  std::vector<Event> ev;
-  for (const Note& n : perf.notes) {
-    ev.push_back({n.onsetSec, true, n.pitch, n.velocity});
-    ev.push_back({n.offsetSec, false, n.pitch, 0});
-  }
-  std::stable_sort(ev.begin(), ev.end(), [](const Event& a, const Event& b) {
-    if (a.timeSec != b.timeSec) return a.timeSec < b.timeSec;
-    return !a.on && b.on;  // releases first at equal times
-  });
-  return ev;
-}
-
-// Beat times (first column) of an ASAP annotation file.
-std::vector<double> beats(const fs::path& p) {
-  std::vector<double> out;
-  std::istringstream in(test::readText(p));
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    out.push_back(std::stod(line.substr(0, line.find('\t'))));
-  }
-  return out;
-}
+using corpus::Case;
+using corpus::cases;
+using corpus::Event;
+using corpus::eventsOf;
+using corpus::load;
+using corpus::Loaded;
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -160,23 +110,6 @@ void print(const std::string& what, const Tracking& t) {
               "(%.2f / %.2f beats), within 1 beat %.3f, window %d chords\n",
               what.c_str(), t.notes, t.matchedFraction, t.medianMs, t.p95Ms, t.medianBeats, t.p95Beats,
               t.within1Beat, t.maxWindow);
-}
-
-struct Loaded {
-  Piece score;
-  Piece perf;
-  std::vector<double> perfBeats;
-  std::vector<double> scoreBeats;
-};
-
-Loaded load(const fs::path& corpus, const Case& c) {
-  Loaded l;
-  const fs::path dir = corpus / c.dir;
-  l.score = readPiece(dir / "midi_score.mid");
-  l.perf = readPiece(dir / (c.performance + ".mid"));
-  l.perfBeats = beats(dir / (c.performance + "_annotations.txt"));
-  l.scoreBeats = beats(dir / "midi_score_annotations.txt");
-  return l;
 }
 
 // --- tracking -----------------------------------------------------------------------------------

@@ -158,5 +158,44 @@ TEST(MotionWindow, AHandWithNoNotesAheadRestsWhereItWas) {
   EXPECT_FALSE(w.poseAt(Hand::Left, 1.0, at31));
 }
 
+// A change of fingers in the middle of a planned piece re-plans that stretch only: the frames
+// before its seam and after its end stay, and it blends into both without a jump.
+TEST(MotionWindow, AChangeInTheMiddleBlendsInAndOutOfTheFramesAround) {
+  const Piece p = scaleUpAndDown(Hand::Right, 0.25);
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const PlanResult plan = planFingering(p, kb, hand);
+  const Motion offline = planMotion(p, plan.finger, kb, hand);
+  MotionWindow w(kb, hand);
+  const double end = offline.frameTimes.back();
+  w.update(p, plan.finger, 0.0, end, 0.0);
+  const MotionSnapshot before = w.snapshot(0.0, end);
+  // Another finger on two notes in the middle (the planner's second choice there).
+  std::vector<int> other = plan.finger;
+  other[8] = other[8] == 3 ? 2 : 3;
+  other[9] = other[9] == 4 ? 3 : 4;
+  const double from = p.notes[8].onsetSec - 0.2, to = p.notes[9].offsetSec + 0.2;
+  w.update(p, other, from, to, from);
+  const MotionSnapshot after = w.snapshot(0.0, end);
+  ASSERT_EQ(after.frameTimes.size(), before.frameTimes.size());
+  double step = 0.0, stepBefore = 0.0;
+  int changed = 0;
+  for (std::size_t f = 0; f < after.frameTimes.size(); ++f) {
+    const double t = after.frameTimes[f];
+    for (int c = 0; c < kPoseParams; ++c) {
+      if (t < from || t > to) {
+        ASSERT_EQ(after.right[f][c], before.right[f][c]) << "t " << t;
+      }
+      changed += after.right[f][c] != before.right[f][c];
+      if (f > 0) {
+        step = std::max(step, std::abs(after.right[f][c] - after.right[f - 1][c]));
+        stepBefore = std::max(stepBefore, std::abs(before.right[f][c] - before.right[f - 1][c]));
+      }
+    }
+  }
+  EXPECT_GT(changed, 0);
+  EXPECT_LE(step, 1.25 * stepBefore + 0.5);
+}
+
 }  // namespace
 }  // namespace kenban
