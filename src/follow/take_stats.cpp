@@ -49,6 +49,17 @@ void AccuracyCounts::add(MatchKind kind) {
   }
 }
 
+void AccuracyCounts::remove(MatchKind kind) {
+  switch (kind) {
+    case MatchKind::Correct: --correct; break;
+    case MatchKind::Early: --early; break;
+    case MatchKind::Late: --late; break;
+    case MatchKind::WrongPitch: --wrongPitch; break;
+    case MatchKind::Missed: --missed; break;
+    case MatchKind::Extra: --extra; break;
+  }
+}
+
 double AccuracyCounts::accuracy() const {
   return judged() > 0 ? static_cast<double>(pitchCorrect()) / judged() : kNaN;
 }

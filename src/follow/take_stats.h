@@ -20,6 +20,7 @@ struct AccuracyCounts {
   int extra = 0;       // played notes that match no expected note (not in `judged`)
 
   void add(MatchKind kind);
+  void remove(MatchKind kind);  // undoes add(kind): a judgement that was revised
   int pitchCorrect() const { return correct + early + late; }
   int judged() const { return pitchCorrect() + wrongPitch + missed; }  // expected notes judged
   // Pitch-correct share of the judged notes (NaN when none); onTime: Correct only.

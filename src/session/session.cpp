@@ -441,11 +441,31 @@ NoteReport Session::reportOf(const MatchResult& r) const {
 }
 
 void Session::onResults(std::span<const MatchResult> results, int /*playedPitch*/, double /*t*/) {
+  auto count = [&](MatchKind k, Hand h, int sign) {
+    for (follow::AccuracyCounts* c : {&overall_, h == Hand::Right ? &rightCounts_
+                                                       : h == Hand::Left ? &leftCounts_ : nullptr}) {
+      if (!c) continue;
+      if (sign > 0) c->add(k);
+      else c->remove(k);
+    }
+  };
   for (const MatchResult& r : results) {
-    overall_.add(r.kind);
-    if (r.hand == Hand::Right) rightCounts_.add(r.kind);
-    if (r.hand == Hand::Left) leftCounts_.add(r.kind);
+    count(r.kind, r.hand, +1);
+    counted_.push_back({r.kind, r.hand});
     addReport(reportOf(r));
+  }
+  // Judgements the follower revised (a wrong note that later notes show to be an extra one, and
+  // the like): the running counts take the new one, and the report says it is a revision.
+  for (const MatchResult& r : follower_->revisions()) {
+    if (r.revisionOf < 0 || r.revisionOf >= static_cast<int>(counted_.size())) continue;
+    auto& [kind, hand] = counted_[static_cast<std::size_t>(r.revisionOf)];
+    count(kind, hand, -1);
+    count(r.kind, r.hand, +1);
+    kind = r.kind;
+    hand = r.hand;
+    NoteReport rep = reportOf(r);
+    rep.revised = true;
+    addReport(rep);
   }
 }
 

@@ -77,6 +77,7 @@ struct NoteReport {
   bool timed = false;
   int note = -1;          // the piece's note (free play: the played note's index), -1 for Extra
   double scoreSec = 0.0;  // where in the score
+  bool revised = false;   // replaces an earlier report of the same note (see Follower::revisions())
 };
 
 // One note ahead of the player with its planned finger.
@@ -189,6 +190,7 @@ class Session {
   double lastMotionNow_ = -1e9;
   double freeSeamSec_ = 1e300;  // free play: the earliest onset whose motion changed since the update
   std::vector<int> motionFingers_;  // score modes: the fingers the motion was planned with
+  std::vector<std::pair<follow::MatchKind, Hand>> counted_;  // per Follower::results(): what was counted
   int reanchors_ = 0;
   int playedNotes_ = 0;
   follow::AccuracyCounts overall_, rightCounts_, leftCounts_;

@@ -113,7 +113,8 @@ struct Played {
   double maxShownStepMm = 0.0;          // hand x, frame to frame, of the frames shown
   double maxReplanJumpMm = 0.0;         // the frame shown against the previous snapshot's for it
   int replans = 0;
-  follow::AccuracyCounts counts;
+  follow::AccuracyCounts counts;       // the snapshot's running counts at the end
+  follow::AccuracyCounts finalCounts;  // the take statistics' (the follower's latest judgements)
   std::vector<double> timingMs;
   double eventMicros = 0.0;             // mean cost of feed() per event
   double snapshotMicros = 0.0;          // mean cost of snapshot() (motion updates included)
@@ -204,6 +205,7 @@ Played playInto(const Piece& score, const std::vector<Event>& events, SessionSet
   }
   out.committed = s.committedFingers();
   out.counts = s.snapshot(ns(end)).overall.counts;
+  out.finalCounts = s.stats().overall.counts;
   out.eventMicros = feeds ? feedSec / feeds * 1e6 : 0.0;
   out.snapshotMicros = snaps ? snapSec / snaps * 1e6 : 0.0;
   out.reanchors = s.reanchorCount();
@@ -232,6 +234,13 @@ TEST(SessionCorpus, CommittedFingersNeverChangeAndTheTakeIsJudged) {
                 c.name.c_str(), accuracy, p.counts.pitchCorrect(), p.counts.judged(), median(absMs),
                 p.timingMs.size(), committed, score.notes.size(), p.reanchors, p.eventMicros);
     EXPECT_GE(accuracy, 0.9) << c.name;
+    // The running counts take the follower's revisions: at the end they are the take's.
+    EXPECT_EQ(p.counts.correct, p.finalCounts.correct) << c.name;
+    EXPECT_EQ(p.counts.early, p.finalCounts.early) << c.name;
+    EXPECT_EQ(p.counts.late, p.finalCounts.late) << c.name;
+    EXPECT_EQ(p.counts.wrongPitch, p.finalCounts.wrongPitch) << c.name;
+    EXPECT_EQ(p.counts.missed, p.finalCounts.missed) << c.name;
+    EXPECT_EQ(p.counts.extra, p.finalCounts.extra) << c.name;
     EXPECT_LT(median(absMs), 150.0) << c.name;
     EXPECT_GE(committed, static_cast<int>(0.95 * static_cast<double>(score.notes.size()))) << c.name;
   }
