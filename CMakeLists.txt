@@ -130,6 +130,7 @@ kenban_warnings(kenban)
 # The live engine's latency and endurance on the corpus performances (tools/live_figures.cpp).
 add_executable(kenban_live_figures tools/live_figures.cpp)
 target_link_libraries(kenban_live_figures PRIVATE kenban_core kenban_midi)
+target_compile_definitions(kenban_live_figures PRIVATE KENBAN_CORPUS_DEFAULT="${CMAKE_SOURCE_DIR}/../shared/corpus")
 kenban_warnings(kenban_live_figures)
 
 # --- tests ------------------------------------------------------------------

@@ -64,6 +64,13 @@ if(benchmark_FOUND)
   endif()
 endif()
 
+# One hour of corpus performances through the event ring, the take journal and the session, as
+# fast as the computer goes: no event lost, resident memory grown by less than 5 MB.
+if(TARGET kenban_live_figures)
+  add_test(NAME live_endurance_hour COMMAND kenban_live_figures endurance --minutes 60)
+  set_tests_properties(live_endurance_hour PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
 # A short fuzz run of the MIDI file reader (clang, libFuzzer, ASan + UBSan), part of the suite.
 find_program(KENBAN_CLANGXX clang++)
 if(KENBAN_CLANGXX)

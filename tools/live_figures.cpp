@@ -1,13 +1,15 @@
 // kenban_live_figures: the live engine's latency and endurance, measured in process on the
 // corpus performances (each replayed against its score).
 //
-//   kenban_live_figures latency  [CORPUS]      per played note: the time from its event's stamp to
+//   kenban_live_figures latency  [--corpus DIR] per played note: the time from its event's stamp to
 //                                              the updated snapshot (verdict, fingering window,
 //                                              motion), and the fingering window's update alone
-//   kenban_live_figures endurance [CORPUS] [MINUTES]  the performances in a loop for MINUTES of
-//                                              performance time (60 by default) through the event
+//   kenban_live_figures endurance [--corpus DIR] [--minutes N]  the performances in a loop for N
+//                                              minutes of performance time (60) through the event
 //                                              ring, the take journal and the session, as fast as
 //                                              the computer goes: events lost, resident memory
+// Exit status: 0 when the figures are met (endurance: nothing lost, resident memory grown by less
+// than 5 MB), 1 when not, 2 for bad arguments, 77 when the corpus is absent.
 //
 // Sections: reading the performances; percentiles; latency; endurance; main.
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <malloc.h>
 #include <unistd.h>
 #include <string>
 #include <vector>
@@ -188,7 +191,10 @@ int latency(const std::vector<Performance>& perfs) {
 }
 
 // --- endurance -----------------------------------------------------------------------------------
+// Resident memory, after handing the allocator's free pages back to the system (what stays
+// resident without that depends on where the last free block lies, not on what is in use).
 long residentKb() {
+  malloc_trim(0);
   std::ifstream f("/proc/self/statm");
   long pages = 0, resident = 0;
   f >> pages >> resident;
@@ -219,7 +225,7 @@ int endurance(const std::vector<Performance>& perfs, double minutes) {
       std::size_t next = 0;
       while (next < p.events.size() || ring.sizeApprox() > 0) {
         // The source pushes what fits; the consumer drains, journals and feeds, as the app does.
-        while (next < p.events.size()) {
+        for (int k = 0; k < 1024 && next < p.events.size(); ++k) {  // at most a quarter of the ring
           midi::MidiEvent e = p.events[next];
           e.timeNs += origin;
           if (!ring.tryPush(e)) break;
@@ -248,6 +254,8 @@ int endurance(const std::vector<Performance>& perfs, double minutes) {
       rssPeak = std::max(rssPeak, residentKb());
     }
     if (rssAfterFirst == 0) rssAfterFirst = residentKb();
+    std::printf("  after %.1f min: resident %.1f MB, in use %.1f MB\n", played / 60.0, residentKb() / 1024.0,
+                static_cast<double>(mallinfo2().uordblks) / (1024.0 * 1024.0));
   }
   const long rssEnd = residentKb();
   fs::remove_all(dir);
@@ -261,19 +269,45 @@ int endurance(const std::vector<Performance>& perfs, double minutes) {
               static_cast<unsigned long long>(ring.overflowCount()));
   std::printf("resident memory: %.1f MB after the first round, %.1f MB at the end (growth %.2f MB), peak %.1f MB\n",
               rssAfterFirst / 1024.0, rssEnd / 1024.0, (rssEnd - rssAfterFirst) / 1024.0, rssPeak / 1024.0);
-  return produced == fed ? 0 : 1;
+  // The figures asked of the engine: nothing lost, resident memory grown by less than 5 MB.
+  const bool ok = produced == fed && ring.overflowCount() == 0 && rssEnd - rssAfterFirst < 5 * 1024;
+  if (!ok) std::printf("endurance: FAILED (events lost, or memory grew by 5 MB or more)\n");
+  return ok ? 0 : 1;
 }
 
 }  // namespace
 
 // --- main ----------------------------------------------------------------------------------------
 int main(int argc, char** argv) {
-  if (argc < 2 || (std::string(argv[1]) != "latency" && std::string(argv[1]) != "endurance")) {
-    std::fprintf(stderr, "usage: kenban_live_figures latency|endurance [CORPUS] [MINUTES]\n");
+  auto usage = [] {
+    std::fprintf(stderr, "usage: kenban_live_figures latency|endurance [--corpus DIR] [--minutes N]\n");
     return 2;
-  }
+  };
+  if (argc < 2 || (std::string(argv[1]) != "latency" && std::string(argv[1]) != "endurance")) return usage();
+  // The corpus: --corpus, else $KENBAN_CORPUS, else the one beside the source tree.
   const char* env = std::getenv("KENBAN_CORPUS");
-  const fs::path corpus = argc > 2 ? fs::path(argv[2]) : fs::path(env ? env : "../shared/corpus");
+  fs::path corpus = env && *env ? fs::path(env) : fs::path(KENBAN_CORPUS_DEFAULT);
+  double minutes = 60.0;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--corpus" && i + 1 < argc) {
+      corpus = argv[++i];
+    } else if (a == "--minutes" && i + 1 < argc) {
+      char* end = nullptr;
+      minutes = std::strtod(argv[++i], &end);
+      if (!end || *end || !(minutes > 0.0)) {
+        std::fprintf(stderr, "kenban_live_figures: --minutes must be a positive number, not '%s'\n", argv[i]);
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr, "kenban_live_figures: unknown argument '%s'\n", a.c_str());
+      return usage();
+    }
+  }
+  if (!fs::exists(corpus)) {
+    std::fprintf(stderr, "kenban_live_figures: the corpus %s is absent; nothing to measure\n", corpus.string().c_str());
+    return 77;  // "skipped" to ctest
+  }
   const std::vector<Performance> perfs = performances(corpus);
   if (perfs.empty()) {
     std::fprintf(stderr, "kenban_live_figures: no performances under %s/performances/asap\n",
@@ -281,14 +315,5 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (std::string(argv[1]) == "latency") return latency(perfs);
-  double minutes = 60.0;
-  if (argc > 3) {
-    char* end = nullptr;
-    minutes = std::strtod(argv[3], &end);
-    if (!end || *end || !(minutes > 0.0)) {
-      std::fprintf(stderr, "kenban_live_figures: MINUTES must be a positive number, not '%s'\n", argv[3]);
-      return 2;
-    }
-  }
   return endurance(perfs, minutes);
 }
