@@ -117,6 +117,7 @@ Status ReplaySource::start(const SmfFile& file, const ReplayOptions& options, st
   if (Status s = checkReplayOptions(options); !s) return s;
   schedule_ = buildReplaySchedule(file, options);
   startNs_ = startNs;
+  virtualClock_ = options.virtualClock;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopRequested_ = false;
@@ -144,13 +145,24 @@ void ReplaySource::stop() {
 
 void ReplaySource::run() {
   using Clock = std::chrono::steady_clock;
+  std::int64_t lastNs = startNs_;
   for (const TimedMessage& m : schedule_) {
-    const Clock::time_point due{std::chrono::nanoseconds(startNs_ + m.offsetNs)};
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      if (wake_.wait_until(lock, due, [this] { return stopRequested_; })) break;
+    std::int64_t now = 0;
+    if (virtualClock_) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (stopRequested_) break;
+      }
+      now = startNs_ + m.offsetNs;
+    } else {
+      const Clock::time_point due{std::chrono::nanoseconds(startNs_ + m.offsetNs)};
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (wake_.wait_until(lock, due, [this] { return stopRequested_; })) break;
+      }
+      now = steadyNowNs();
     }
-    const std::int64_t now = steadyNowNs();
+    lastNs = std::max(lastNs, now);
     MidiEvent e;
     if (normaliseMessage(m.bytes.data(), m.bytes.size(), now, sourceId_, e) != Normalised::Kept) continue;
     if (e.isNoteOn()) {
@@ -160,10 +172,22 @@ void ReplaySource::run() {
       std::uint8_t& n = sounding_[e.channel()][e.bytes[1] & 0x7F];
       if (n > 0) --n;
     }
-    if (ring_.tryPush(e)) pushed_.fetch_add(1, std::memory_order_relaxed);
+    if (!push(e)) break;
   }
-  releaseSounding(steadyNowNs());
+  releaseSounding(virtualClock_ ? lastNs : steadyNowNs());
   finished_.store(true, std::memory_order_release);
+}
+
+bool ReplaySource::push(const MidiEvent& e) {
+  if (virtualClock_) {
+    // Only this thread pushes, so the size seen here never overstates the room there is.
+    while (ring_.sizeApprox() >= ring_.capacity()) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (wake_.wait_for(lock, std::chrono::microseconds(200), [this] { return stopRequested_; })) return false;
+    }
+  }
+  if (ring_.tryPush(e)) pushed_.fetch_add(1, std::memory_order_relaxed);
+  return true;
 }
 
 void ReplaySource::releaseSounding(std::int64_t nowNs) {
@@ -174,7 +198,7 @@ void ReplaySource::releaseSounding(std::int64_t nowNs) {
                                       0};
         MidiEvent e;
         normaliseMessage(off, 3, nowNs, sourceId_, e);
-        if (ring_.tryPush(e)) pushed_.fetch_add(1, std::memory_order_relaxed);
+        push(e);  // on a virtual clock after a stop: pushed only where there is room
       }
     }
   }

@@ -1,6 +1,7 @@
 // Replay: a Standard MIDI File played into an event ring at the wall-clock times of its events, so
-// that downstream it cannot be told apart from a keyboard. Also the schedule that `kenban send`
-// plays to a MIDI port. Sections: the schedule, the replay source.
+// that downstream it cannot be told apart from a keyboard (or, on a virtual clock, as fast as the
+// consumer takes the events, stamped with the times they would have had). Also the schedule that
+// `kenban send` plays to a MIDI port. Sections: the schedule, the replay source.
 #pragma once
 #include <atomic>
 #include <condition_variable>
@@ -19,6 +20,10 @@ namespace kenban::midi {
 struct ReplayOptions {
   double speed = 1.0;    // 2 = twice as fast; must be > 0
   double fromSec = 0.0;  // start this many seconds into the file
+  // Virtual clock: no waiting; each event is stamped with startNs + its offset in the schedule
+  // (after speed), so that what follows sees the timing of a replay at `speed`, computed as fast
+  // as it can be. The source then waits for room when the ring is full instead of dropping.
+  bool virtualClock = false;
 };
 
 struct TimedMessage {
@@ -36,8 +41,8 @@ Status checkReplayOptions(const ReplayOptions& options);
 
 // --- the replay source -------------------------------------------------------------------------
 // Owns a thread that sleeps on a condition variable until each message is due, then stamps it
-// with steady_clock and pushes it through the same normalisation as the keyboard callback. It is
-// the ring's only producer while it runs.
+// with steady_clock and pushes it through the same normalisation as the keyboard callback (on a
+// virtual clock: stamps it with its due time at once). It is the ring's only producer while it runs.
 class ReplaySource {
  public:
   explicit ReplaySource(EventRing& ring, std::uint16_t sourceId = 2) : ring_(ring), sourceId_(sourceId) {}
@@ -52,17 +57,20 @@ class ReplaySource {
   void stop();
 
   bool finished() const { return finished_.load(std::memory_order_acquire); }
+  bool virtualClock() const { return virtualClock_; }
   std::size_t pushedCount() const { return pushed_.load(std::memory_order_relaxed); }
   std::size_t scheduledCount() const { return schedule_.size(); }
 
  private:
   void run();
   void releaseSounding(std::int64_t nowNs);
+  bool push(const MidiEvent& e);  // false when a stop was asked for while waiting for room
 
   EventRing& ring_;
   const std::uint16_t sourceId_;
   std::vector<TimedMessage> schedule_;
   std::int64_t startNs_ = 0;
+  bool virtualClock_ = false;
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stopRequested_ = false;  // guarded by mutex_

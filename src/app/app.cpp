@@ -12,7 +12,7 @@
 
 #include "app/common.h"
 #include "app/motion_io.h"
-#include "app/live_cmd.h"
+#include "app/follow_cmd.h"
 #include "app/send_cmd.h"
 #include "app/stats_cmd.h"
 #include "fingering/match_rates.h"
@@ -433,8 +433,8 @@ int run(int argc, char** argv) {
 
   SendArgs sendArgs;
   CLI::App* send = addSendCommand(app, sendArgs);
-  LiveArgs liveArgs;
-  CLI::App* live = addLiveCommand(app, liveArgs);
+  FollowArgs followArgs;
+  CLI::App* followCmd = addFollowCommand(app, followArgs);
   StatsArgs statsArgs;
   CLI::App* stats = addStatsCommand(app, statsArgs);
 
@@ -454,7 +454,7 @@ int run(int argc, char** argv) {
   try {
     if (*plan) return runPlan(planArgs);
     if (*send) return runSend(sendArgs);
-    if (*live) return runLive(liveArgs);
+    if (*followCmd) return runFollow(followArgs);
     if (*stats) return runStats(statsArgs);
     if (*eval) {
       if (!evalArgs.corpus.empty()) {

@@ -37,7 +37,7 @@ double numberOr(const json& j, const char* key, double fallback) {
   return it != j.end() && it->is_number() ? it->get<double>() : fallback;
 }
 
-// One statistics file; an error in words when it is not one that `kenban live` wrote.
+// One statistics file; an error in words when it is not one that `kenban follow` wrote.
 std::optional<TakeRow> readTake(const fs::path& file, std::string& error) {
   std::ifstream in(file, std::ios::binary);
   std::stringstream ss;
@@ -94,7 +94,7 @@ std::string canonical(const std::string& p) {
 // --- options ------------------------------------------------------------------------------------
 CLI::App* addStatsCommand(CLI::App& app, StatsArgs& a) {
   CLI::App* sub = app.add_subcommand(
-      "stats", "List the takes recorded by `kenban live` (date, piece, mode, notes, accuracy), or the "
+      "stats", "List the takes recorded by `kenban follow` (date, piece, mode, notes, accuracy), or the "
                "progress on one piece over its takes");
   sub->add_option("--piece", a.piece, "Only the takes of this piece, with the accuracy per take in order");
   return sub;

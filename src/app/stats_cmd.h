@@ -1,4 +1,4 @@
-// `kenban stats`: the takes recorded by `kenban live` (their statistics files in the data
+// `kenban stats`: the takes recorded by `kenban follow` (their statistics files in the data
 // folder's takes/), and the progress on one piece over its takes.
 #pragma once
 #include <string>

@@ -1,5 +1,5 @@
-// `kenban live` at a (JACK) MIDI port, end to end: `kenban send` plays a real performance out of
-// kenban-send:out, `kenban live --port kenban-send` finds that port, follows the performance
+// `kenban follow` at a (JACK) MIDI port, end to end: `kenban send` plays a real performance out of
+// kenban-send:out, `kenban follow --input kenban-send` finds that port, follows the performance
 // against its score for a few seconds, remembers the port and writes the take. Skipped without
 // jackd or the corpus.
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-TEST(LiveSessionJack, LiveFollowsAPerformanceSentToAPort) {
+TEST(LiveSessionJack, FollowFollowsAPerformanceSentToAPort) {
   if (!test::JackServer::installed()) GTEST_SKIP() << test::JackServer::notInstalledMessage();
   KENBAN_REQUIRE_CORPUS(corpus);
   const fs::path dir = corpus / "performances/asap/Bach/Prelude/bwv_846";
@@ -33,7 +33,7 @@ TEST(LiveSessionJack, LiveFollowsAPerformanceSentToAPort) {
   setenv("XDG_DATA_HOME", (home / "data").c_str(), 1);
   setenv("XDG_CONFIG_HOME", (home / "config").c_str(), 1);
 
-  // A port for `send` to play into (it needs a destination); `live` listens to the sender's port.
+  // A port for `send` to play into (it needs a destination); `follow` listens to the sender's port.
   EventRing sinkRing(1 << 14);
   LiveInputConfig sinkCfg;
   sinkCfg.api = MidiApi::Jack;
@@ -45,7 +45,7 @@ TEST(LiveSessionJack, LiveFollowsAPerformanceSentToAPort) {
 
   const std::string exe = (test::binaryDir() / "kenban").string();
   test::ChildProcess live;
-  ASSERT_TRUE(live.start({exe, "live", "--port", "kenban-send", "--api", "jack", "--piece",
+  ASSERT_TRUE(live.start({exe, "follow", "--input", "kenban-send", "--api", "jack", "--piece",
                           (dir / "midi_score.mid").string(), "--seconds", "7"},
                          home / "live.out"));
   std::this_thread::sleep_for(500ms);  // its client is up and waiting for the sender's port
@@ -68,7 +68,7 @@ TEST(LiveSessionJack, LiveFollowsAPerformanceSentToAPort) {
       << out;
   const double accuracy = std::stod(m[1]);
   const int judged = std::stoi(m[3]);
-  std::cout << "[ measured ] kenban send (speed 2) -> JACK -> kenban live, 7 s: accuracy " << accuracy << " % of "
+  std::cout << "[ measured ] kenban send (speed 2) -> JACK -> kenban follow, 7 s: accuracy " << accuracy << " % of "
             << judged << " judged notes\n";
   EXPECT_GE(accuracy, 90.0) << out;
   EXPECT_GE(judged, 30) << out;
