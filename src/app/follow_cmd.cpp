@@ -83,6 +83,8 @@ struct Checked {
   std::optional<std::filesystem::path> report, trace;
   follow::FollowMode mode = follow::FollowMode::Follow;
   follow::HandsToPlay hands = follow::HandsToPlay::Both;
+  follow::WaitStrictness strictness = follow::WaitStrictness::AllowOneWrong;
+  std::optional<follow::LoopRange> loop;
   std::optional<LoadedPiece> piece;
   std::optional<midi::SmfFile> replay;
   midi::ReplayOptions replayOptions;
@@ -125,6 +127,20 @@ Checked check(const FollowArgs& a) {
   if (!(std::isfinite(a.seconds) && a.seconds >= 0.0 && a.seconds <= 86400.0)) {
     throw InputError("--seconds " + num("%g", a.seconds) + ": must be between 0 (no limit) and 86400");
   }
+  if (!a.loop.empty()) {
+    if (a.loop.size() != 2 || !std::isfinite(a.loop[0]) || !std::isfinite(a.loop[1]) || a.loop[0] < 0.0 ||
+        a.loop[1] <= a.loop[0]) {
+      throw InputError("--loop: give A B, two score times in seconds with 0 <= A < B");
+    }
+    c.loop = follow::LoopRange{a.loop[0], a.loop[1]};
+  }
+  if (!(std::isfinite(a.leadInBeats) && a.leadInBeats >= 0.0 && a.leadInBeats <= 64.0)) {
+    throw InputError("--lead-in " + num("%g", a.leadInBeats) + ": must be between 0 and 64 beats");
+  }
+  if (a.strictness == "any") c.strictness = follow::WaitStrictness::AnyNote;
+  else if (a.strictness == "all") c.strictness = follow::WaitStrictness::AllNotes;
+  else if (a.strictness == "one-wrong") c.strictness = follow::WaitStrictness::AllowOneWrong;
+  else throw InputError("--strictness '" + a.strictness + "': must be any, all or one-wrong");
   if (a.hands == "both") c.hands = follow::HandsToPlay::Both;
   else if (a.hands == "right") c.hands = follow::HandsToPlay::Right;
   else if (a.hands == "left") c.hands = follow::HandsToPlay::Left;
@@ -364,6 +380,11 @@ CLI::App* addFollowCommand(CLI::App& app, FollowArgs& a) {
   sub->add_option("--hands", a.hands, "Hands practised: both, right or left; default both");
   sub->add_option("--tempo", a.tempoPercent, "Tempo in percent of the score's; default 100");
   sub->add_option("--seconds", a.seconds, "End the take after this many seconds (0: no limit)");
+  sub->add_option("--loop", a.loop, "A B: practise the score seconds from A to B in a loop")->expected(2);
+  sub->add_option("--lead-in", a.leadInBeats, "A count-in of this many beats before the first note is due");
+  sub->add_option("--strictness", a.strictness,
+                  "Wait mode: when a chord counts as played: any (one right note), all (every note) or "
+                  "one-wrong (all but one); default one-wrong");
   sub->add_option("--report", a.report,
                   "Write every played note (verdict, matched score note, finger) and every score note "
                   "(result, the played note that matched it) with the take's statistics, as JSON");
@@ -416,6 +437,9 @@ int runFollow(const FollowArgs& a) {
   settings.follow.mode = c.mode;
   settings.follow.hands = c.hands;
   settings.follow.tempoPercent = a.tempoPercent;
+  settings.follow.loop = c.loop;
+  settings.follow.leadInBeats = a.leadInBeats;
+  settings.follow.strictness = c.strictness;
   // The console shows no motion; planning it would only cost time on this thread.
   settings.planMotion = false;
   const HandModel hand = loadHand("");

@@ -6,6 +6,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -24,6 +25,9 @@ struct FollowArgs {
   std::string hands = "both";   // both, right, left
   double tempoPercent = 100.0;  // of the score's tempo (play-along, wait's pacing, follow's first guess)
   double seconds = 0.0;         // end the take after this long; 0 = at the end of the replay, or a signal
+  std::vector<double> loop;     // A B: loop the score seconds [A, B)
+  double leadInBeats = 0.0;     // a count-in of this many beats before the first note is due
+  std::string strictness = "one-wrong";  // wait mode: any, all, one-wrong
   std::string report;           // OUT.json: every played and every score note, and the statistics
   std::string trace;            // OUT.csv: perf_time_s,score_time_s,tempo_bpm per received event
   bool quiet = false;           // no line per note
