@@ -28,6 +28,7 @@
 
 #include "app/common.h"
 #include "follow/expected_score.h"
+#include "app/sounder.h"
 #include "app/take_stats_json.h"
 #include "midi_io/live_input.h"
 #include "midi_io/replay.h"
@@ -136,6 +137,9 @@ Checked check(const FollowArgs& a) {
   }
   if (!(std::isfinite(a.leadInBeats) && a.leadInBeats >= 0.0 && a.leadInBeats <= 64.0)) {
     throw InputError("--lead-in " + num("%g", a.leadInBeats) + ": must be between 0 and 64 beats");
+  }
+  if (!a.sound.empty() && a.speed && *a.speed == 0.0) {
+    throw InputError("--sound with --speed 0: sound needs the replay in real time");
   }
   if (a.strictness == "any") c.strictness = follow::WaitStrictness::AnyNote;
   else if (a.strictness == "all") c.strictness = follow::WaitStrictness::AllNotes;
@@ -382,6 +386,9 @@ CLI::App* addFollowCommand(CLI::App& app, FollowArgs& a) {
   sub->add_option("--seconds", a.seconds, "End the take after this many seconds (0: no limit)");
   sub->add_option("--loop", a.loop, "A B: practise the score seconds from A to B in a loop")->expected(2);
   sub->add_option("--lead-in", a.leadInBeats, "A count-in of this many beats before the first note is due");
+  sub->add_option("--sound", a.sound,
+                  "Sound out to this MIDI port (a synthesiser, or the piano): the metronome (play-along, "
+                  "and the count-in) and, with one hand practised, the other hand's part");
   sub->add_option("--strictness", a.strictness,
                   "Wait mode: when a chord counts as played: any (one right note), all (every note) or "
                   "one-wrong (all but one); default one-wrong");
@@ -450,6 +457,12 @@ int runFollow(const FollowArgs& a) {
 
   StopSignals signals;  // before the MIDI threads start, so that they inherit it
   midi::EventRing ring(1 << 14);
+  // Sound out, opened before the take's files so that a port that is not there writes nothing.
+  Sounder sounder;
+  if (!a.sound.empty()) {
+    if (midi::Status s = sounder.open(a.sound, c.api); !s) throw InputError("--sound " + a.sound + ": " + s.message());
+    say("sound out to " + a.sound);
+  }
   std::unique_ptr<midi::ReplaySource> replay;
   std::unique_ptr<midi::LiveInput> live;
   const std::int64_t wallStartNs = midi::LiveInput::nowNs();
@@ -570,6 +583,7 @@ int runFollow(const FollowArgs& a) {
       }
     }
     session.tick(sessionNowNs);
+    sounder.update(session, session.secondsAt(sessionNowNs));
     printReports();
     if (timeUp) {
       ended = "time up";
@@ -593,6 +607,11 @@ int runFollow(const FollowArgs& a) {
   }
   if (replay) replay->stop();
   if (live) live->stop();
+  sounder.stop();
+  if (!a.sound.empty()) {
+    say("sound: " + std::to_string(sounder.clicksSent()) + " clicks, " + std::to_string(sounder.notesSent()) +
+        " notes of the other hand");
+  }
   const std::int64_t wallEndNs = midi::LiveInput::nowNs();
   while (!timeUp && ring.sizeApprox() > 0) drain(wallEndNs);
   const std::int64_t endNs = virtualClock ? sessionNowNs : wallEndNs;

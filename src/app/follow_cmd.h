@@ -28,6 +28,7 @@ struct FollowArgs {
   std::vector<double> loop;     // A B: loop the score seconds [A, B)
   double leadInBeats = 0.0;     // a count-in of this many beats before the first note is due
   std::string strictness = "one-wrong";  // wait mode: any, all, one-wrong
+  std::string sound;            // a MIDI output port for the metronome and the other hand's part
   std::string report;           // OUT.json: every played and every score note, and the statistics
   std::string trace;            // OUT.csv: perf_time_s,score_time_s,tempo_bpm per received event
   bool quiet = false;           // no line per note

@@ -376,6 +376,7 @@ TEST(FollowCli, BadInputExitsWithStatus2AndWritesNothing) {
       {"follow --piece " + score + " --replay " + perf + " --loop -1 2", "--loop"},
       {"follow --piece " + score + " --replay " + perf + " --lead-in 100", "--lead-in"},
       {"follow --piece " + score + " --replay " + perf + " --strictness some", "some"},
+      {"follow --piece " + score + " --replay " + perf + " --speed 0 --sound synth", "--sound"},
       {"follow --replay " + perf + " --quiet --json", "--json"},
       {"follow --replay " + perf + " --api coreaudio", "coreaudio"},
       {"follow --piece " + score + " --replay " + perf + " --report /no/such/dir/r.json", "/no/such/dir"},

@@ -30,6 +30,7 @@
 #include "midi_io/live_input.h"
 #include "midi_io/replay.h"
 #include "midi_io/smf.h"
+#include "music/hand_split.h"
 #include "test_support.h"
 
 namespace kenban::midi {
@@ -422,6 +423,71 @@ TEST_F(FollowJack, LatencyFromSendToVerdict) {
               percentile(judge, 0.5), percentile(judge, 0.99));
   EXPECT_GT(percentile(total, 0.0), 0.0) << "a verdict before its note was sent: the clocks differ";
   EXPECT_LT(p99, 20.0);
+}
+
+// Sound out: with --sound, a play-along take with the right hand practised sends the metronome's
+// clicks (channel 10, one a beat, the bar's first beat on its own pitch) and the left hand's part
+// (channel 1) to the port named; here a port of ours receives them.
+TEST_F(FollowJack, SoundSendsTheMetronomeAndTheOtherHandsPart) {
+  EventRing ring(8192);
+  LiveInputConfig cfg;
+  cfg.api = MidiApi::Jack;
+  cfg.clientName = "kenban-ear";
+  cfg.listen = true;
+  cfg.usbHotplug = false;
+  LiveInput ear(ring, cfg);
+  ASSERT_TRUE(ear.start(LiveInput::nowNs()));
+  const fs::path score = bach_ / "midi_score.mid";
+  test::ChildProcess follow;
+  ASSERT_TRUE(follow.start(kenban({"follow", "--piece", score.string(), "--replay", (bach_ / "Shi05M.mid").string(),
+                                   "--hands", "right", "--mode", "play-along", "--sound", "kenban-ear",
+                                   "--api", "jack", "--seconds", "6", "--quiet"}),
+                           dir_ / "follow.out"));
+  std::vector<MidiEvent> got;
+  std::vector<MidiEvent> batch(256);
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (follow.running() && std::chrono::steady_clock::now() < deadline) {
+    const std::size_t n = ring.popInto(batch);
+    got.insert(got.end(), batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(n));
+    (void)ear.poll(LiveInput::nowNs());
+    std::this_thread::sleep_for(2ms);
+  }
+  ASSERT_EQ(follow.wait(5s), 0) << follow.output();
+  std::this_thread::sleep_for(100ms);
+  const std::size_t n = ring.popInto(batch);
+  got.insert(got.end(), batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(n));
+
+  std::vector<double> clickSec;
+  std::vector<int> otherPitches;
+  for (const MidiEvent& e : got) {
+    if (e.bytes[0] == 0x99 && e.bytes[2] > 0) clickSec.push_back(e.timeNs * 1e-9);
+    if (e.bytes[0] == 0x90 && e.bytes[2] > 0) otherPitches.push_back(e.bytes[1]);
+  }
+  // The score's beats and its left hand, from the same reading as follow's.
+  Result<SmfFile> f = readSmfFile(score);
+  ASSERT_TRUE(f) << f.error().toString();
+  Piece piece = smfToPiece(f.value());
+  assignHands(piece);
+  ASSERT_GE(piece.beatStartsSec.size(), 3u);
+  const double beat = piece.beatStartsSec[1] - piece.beatStartsSec[0];
+  std::vector<int> left;
+  for (const Note& x : piece.notes) {
+    if (x.hand == Hand::Left && x.onsetSec < 5.5) left.push_back(x.pitch);
+  }
+  std::printf("[ measured ] sound: %zu clicks (beat %.3f s), %zu notes of the left hand (%zu in the score's first 5.5 s)\n",
+              clickSec.size(), beat, otherPitches.size(), left.size());
+  ASSERT_GE(clickSec.size(), static_cast<std::size_t>(5.0 / beat) - 1) << follow.output();
+  for (std::size_t i = 1; i < clickSec.size(); ++i) {
+    EXPECT_NEAR(clickSec[i] - clickSec[i - 1], beat, 0.02) << "click " << i;
+  }
+  // The left hand's notes in the score's order (the very first one may fall in the moment before
+  // the timeline starts, when nothing is sounded yet).
+  ASSERT_GE(otherPitches.size(), 8u) << follow.output();
+  const std::size_t skip = otherPitches.front() == left.front() ? 0 : 1;
+  for (std::size_t i = 0; i + skip < left.size() && i < otherPitches.size(); ++i) {
+    EXPECT_EQ(otherPitches[i], left[i + skip]) << "left-hand note " << i;
+  }
+  EXPECT_NE(follow.output().find("sound:"), std::string::npos) << follow.output();
 }
 
 }  // namespace
