@@ -649,6 +649,16 @@ int runFollow(const FollowArgs& a) {
   statsJson["duration_s"] = durationSec;
   statsJson["reanchors"] = session.reanchorCount();
   statsJson["ended"] = ended;
+  // What the input dropped or lost, counted, never silent.
+  json inputCounts{{"ring_overflow", ring.overflowCount()}};
+  if (live) {
+    const midi::LiveInputStats ls = live->stats();
+    inputCounts["malformed"] = ls.malformed;
+    inputCounts["clock"] = ls.clock;
+    inputCounts["active_sensing"] = ls.activeSensing;
+    inputCounts["sysex_cut"] = ls.truncated;
+  }
+  statsJson["input_counts"] = inputCounts;
   fs::path statsPath = midiPath.value();
   statsPath.replace_extension(".json");
   writeFileAtomic(statsPath, statsJson.dump(1) + "\n");
@@ -698,6 +708,7 @@ int runFollow(const FollowArgs& a) {
                          {"mean_abs_ms", number(tm.meanAbsMs)}};
     out["tempo_percent"] = number(tempoPct);
     out["reanchors"] = session.reanchorCount();
+    out["input_counts"] = inputCounts;
     out["take"] = midiPath.value().string();
     out["stats"] = statsPath.string();
     out["report"] = c.report ? json(c.report->string()) : json(nullptr);
@@ -708,6 +719,13 @@ int runFollow(const FollowArgs& a) {
   os << "kenban follow: take ended (" << ended << ") after " << num("%.1f", durationSec) << " s: " << events
      << " events, " << session.playedNotes() << " notes played";
   if (virtualClock) os << " (replayed in " << num("%.2f", wallSec) << " s)";
+  os << "\n";
+  os << "  input: " << inputCounts["ring_overflow"].get<std::uint64_t>() << " lost to a full queue";
+  if (live) {
+    os << "; dropped and counted: " << inputCounts["malformed"].get<std::uint64_t>() << " malformed, "
+       << inputCounts["clock"].get<std::uint64_t>() << " clock, " << inputCounts["active_sensing"].get<std::uint64_t>()
+       << " active sensing; " << inputCounts["sysex_cut"].get<std::uint64_t>() << " SysEx cut short";
+  }
   os << "\n";
   if (!session.freePlay()) {
     os << "  accuracy: " << pct(all.accuracy()) << " right notes (" << all.pitchCorrect() << " of " << all.judged()
