@@ -124,7 +124,8 @@ double micros(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
 }
 
-// The same-process baseline: sorting 20,000 onsets (as the benchmarks' BM_Baseline_SortOnsets).
+// The same-process baseline: sorting 20,000 random numbers (a fixed amount of plain work, to read
+// the figures against on a machine that may be busy).
 double baselineMs() {
   std::vector<double> best;
   for (int rep = 0; rep < 15; ++rep) {
@@ -186,7 +187,7 @@ int latency(const std::vector<Performance>& perfs) {
   std::printf("fingering window (W = 32), %zu column updates: p50 %.1f us, p99 %.1f us, max %.1f us\n",
               fingering.size(), percentile(fingering, 0.5), percentile(fingering, 0.99),
               percentile(fingering, 1.0));
-  std::printf("baseline (sort 20,000 onsets, same process): %.3f ms\n", baselineMs());
+  std::printf("baseline (sorting 20,000 random numbers, same process): %.3f ms\n", baselineMs());
   return 0;
 }
 
