@@ -490,5 +490,39 @@ TEST_F(FollowJack, SoundSendsTheMetronomeAndTheOtherHandsPart) {
   EXPECT_NE(follow.output().find("sound:"), std::string::npos) << follow.output();
 }
 
+// A burst of about 1,240 notes a second for 10 s, sent into `kenban follow` (free play): every
+// note arrives and is played into the take, nothing is lost to a full queue.
+TEST_F(FollowJack, ABurstOfAThousandNotesASecondForTenSecondsLosesNothing) {
+  const std::vector<test::FileMessage> file =
+      test::writeGeneratedSmf(dir_ / "burst.mid", 12600, 11, /*minGapTicks=*/1, /*gapSpanTicks=*/1);
+  ASSERT_GE(file.back().timeSec - file.front().timeSec, 10.0);
+  test::ChildProcess follow;
+  ASSERT_TRUE(follow.start(kenban({"follow", "--input", "kenban-send", "--api", "jack", "--quiet", "--report",
+                                   (dir_ / "burst.json").string()}),
+                           dir_ / "follow.out"));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const std::vector<std::string> ports = server_.ports();
+        return std::find(ports.begin(), ports.end(), "kenban:in") != ports.end();
+      },
+      5s))
+      << follow.output();
+  const test::CommandResult send = test::runCommand(sendArgs(dir_ / "burst.mid", "1", dir_ / "send.csv"), 60s);
+  ASSERT_EQ(send.status, 0) << send.output;
+  std::this_thread::sleep_for(500ms);
+  follow.signal(SIGINT);
+  ASSERT_EQ(follow.wait(20s), 0) << follow.output();
+  const json r = json::parse(test::readText(dir_ / "burst.json"));
+  const std::size_t sentOns = noteOns(readSendLog(dir_ / "send.csv")).size();
+  std::printf("[ measured ] burst into kenban follow: %zu notes sent, %zu played, %llu events, %llu lost to a full queue\n",
+              sentOns, r["played_notes"].size(), r["events"].get<unsigned long long>(),
+              r["stats"]["input_counts"]["ring_overflow"].get<unsigned long long>());
+  EXPECT_EQ(sentOns, 12600u);
+  EXPECT_EQ(r["played_notes"].size(), sentOns);
+  EXPECT_EQ(r["stats"]["notes_played"].get<std::size_t>(), sentOns);
+  EXPECT_EQ(r["events"].get<std::size_t>(), file.size());
+  EXPECT_EQ(r["stats"]["input_counts"]["ring_overflow"].get<unsigned long long>(), 0u);
+}
+
 }  // namespace
 }  // namespace kenban::midi
