@@ -13,6 +13,7 @@
 #include "app/common.h"
 #include "app/motion_io.h"
 #include "app/follow_cmd.h"
+#include "app/ports_cmd.h"
 #include "app/send_cmd.h"
 #include "app/stats_cmd.h"
 #include "fingering/match_rates.h"
@@ -437,6 +438,8 @@ int run(int argc, char** argv) {
   CLI::App* followCmd = addFollowCommand(app, followArgs);
   StatsArgs statsArgs;
   CLI::App* stats = addStatsCommand(app, statsArgs);
+  PortsArgs portsArgs;
+  CLI::App* ports = addPortsCommand(app, portsArgs);
 
   try {
     app.parse(argc, argv);
@@ -456,6 +459,7 @@ int run(int argc, char** argv) {
     if (*send) return runSend(sendArgs);
     if (*followCmd) return runFollow(followArgs);
     if (*stats) return runStats(statsArgs);
+    if (*ports) return runPorts(portsArgs);
     if (*eval) {
       if (!evalArgs.corpus.empty()) {
         if (!evalArgs.files.empty()) throw InputError("eval: give either files or --corpus, not both");

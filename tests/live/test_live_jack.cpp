@@ -249,6 +249,35 @@ TEST_F(LiveJack, BadBytesOnTheInputAreCountedAndTheNotesAroundThemArrive) {
   EXPECT_EQ(stats.overflow, 0u);
 }
 
+// --- kenban ports: the ports there are, by the names the other commands take ----------------------
+TEST_F(LiveJack, PortsListsTheInputsAndOutputsThereAre) {
+  EventRing ring(64);
+  LiveInputConfig cfg = jackInput("kenban-list");
+  cfg.listen = true;  // our input port: a destination for senders
+  LiveInput input(ring, cfg);
+  ASSERT_TRUE(input.start(LiveInput::nowNs()));
+  MidiOutput out;
+  MidiOutputConfig oc;
+  oc.api = MidiApi::Jack;
+  oc.clientName = "kenban-lister";
+  oc.destination = "kenban-list";
+  ASSERT_TRUE(out.open(oc).ok());
+  const test::CommandResult r = test::runCommand({kenbanExe(), "ports", "--api", "jack"}, 10s);
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Our output is an input for follow; our input port an output for send and --sound.
+  const std::size_t inputs = r.output.find("MIDI inputs"), outputs = r.output.find("MIDI outputs");
+  ASSERT_NE(inputs, std::string::npos) << r.output;
+  ASSERT_NE(outputs, std::string::npos) << r.output;
+  const std::size_t lister = r.output.find("kenban-lister:out"), list = r.output.find("kenban-list:in");
+  EXPECT_TRUE(lister != std::string::npos && lister > inputs && lister < outputs) << r.output;
+  EXPECT_TRUE(list != std::string::npos && list > outputs) << r.output;
+  EXPECT_NE(r.output.find("USB MIDI devices"), std::string::npos) << r.output;
+  const test::CommandResult bad = test::runCommand({kenbanExe(), "ports", "--api", "midi"}, 10s);
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("'midi'"), std::string::npos) << bad.output;
+  out.close();
+}
+
 // --- a corpus file, fast and from an offset: note for note ---------------------------------------------
 TEST_F(LiveJack, SendPlaysACorpusFileFastFromAnOffset) {
   KENBAN_REQUIRE_CORPUS(corpus);
