@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "app/common.h"
+#include "app/stop_signals.h"
 #include "follow/expected_score.h"
 #include "app/sounder.h"
 #include "app/take_stats_json.h"
@@ -51,32 +52,6 @@ std::string num(const char* f, double v) {
 }
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-// Blocks the stop signals for this thread (and the MIDI threads started after it); restores the
-// old mask when it goes.
-class StopSignals {
- public:
-  StopSignals() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    sigaddset(&set_, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &set_, &old_);
-  }
-  ~StopSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
-  // Waits up to `ns`; false when a stop signal came.
-  bool sleep(long ns) {
-    timespec ts{0, ns};
-    return sigtimedwait(&set_, nullptr, &ts) <= 0;
-  }
-
- private:
-  sigset_t set_{};
-  sigset_t old_{};
-};
 
 // --- checking the arguments ---------------------------------------------------------------------
 struct Checked {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "app/common.h"
+#include "app/stop_signals.h"
 #include "midi_io/midi_output.h"
 #include "midi_io/replay.h"
 #include "midi_io/smf.h"
@@ -41,39 +42,6 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
-
-// Blocks the stop signals for this thread (and the MIDI threads started after it); restores the
-// old mask when it goes.
-class StopSignals {
- public:
-  StopSignals() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    sigaddset(&set_, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &set_, &old_);
-  }
-  ~StopSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
-  // Waits until `due`; false when a stop signal came first.
-  bool waitUntil(std::chrono::steady_clock::time_point due) {
-    for (;;) {
-      const auto left = due - std::chrono::steady_clock::now();
-      if (left <= std::chrono::nanoseconds(0)) return true;
-      const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
-      timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
-      const int r = sigtimedwait(&set_, nullptr, &ts);
-      if (r > 0) return false;
-      // EAGAIN: the time came; EINTR: another signal; both check the clock again.
-    }
-  }
-
- private:
-  sigset_t set_{};
-  sigset_t old_{};
-};
 
 }  // namespace
 

@@ -30,6 +30,7 @@ void Sounder::send(std::uint8_t s, std::uint8_t d1, std::uint8_t d2) {
 void Sounder::update(const session::Session& session, double nowSec) {
   if (!open_) return;
   const follow::Follower& f = session.follower();
+  const follow::FollowState st = f.state(nowSec);
   // The clicks: the count-in, and every beat in play-along.
   if (lastSec_ > -1e8) {
     const bool clicks = f.settings().mode == follow::FollowMode::PlayAlong || nowSec < f.leadInSec();
@@ -57,7 +58,6 @@ void Sounder::update(const session::Session& session, double nowSec) {
                        [&](int a, int b) { return piece.notes[a].onsetSec < piece.notes[b].onsetSec; });
       ordered_ = true;
     }
-    const follow::FollowState st = f.state(nowSec);
     const double pos = st.positionSec;
     if (st.phase == follow::Phase::Playing) {
       if (pos < lastPos_ - 0.5) {
@@ -77,7 +77,7 @@ void Sounder::update(const session::Session& session, double nowSec) {
     }
   }
   // Releases that are due.
-  const double pos = f.state(nowSec).positionSec;
+  const double pos = st.positionSec;
   for (auto it = offs_.begin(); it != offs_.end();) {
     if ((it->timeline ? pos : nowSec) >= it->atSec) {
       send(static_cast<std::uint8_t>(0x80 | (it->status & 0x0F)), it->pitch, 0);

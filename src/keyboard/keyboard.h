@@ -44,6 +44,17 @@ struct KeyGeometry {
   double travelMm = 0.0;
 };
 
+// The x range a pad may strike the key in at depth y: the narrow part for black keys and beyond a
+// white key's wide front part, else the white key's full pitch.
+struct LateralRange {
+  double loMm = 0.0;
+  double hiMm = 0.0;
+};
+inline LateralRange strikableWidthAt(const KeyGeometry& k, double yMm, double whiteKeyPitchMm) {
+  if (k.black || yMm > k.wideDepthBackMm) return {k.narrowLeftMm, k.narrowRightMm};
+  return {k.lateralMm - whiteKeyPitchMm / 2, k.lateralMm + whiteKeyPitchMm / 2};
+}
+
 class Keyboard {
  public:
   explicit Keyboard(const KeyboardConfig& cfg = {});

@@ -60,10 +60,8 @@ namespace {
 // The pad is on the key's strikable surface (x within its strikable width at that depth).
 bool onKey(const KeyGeometry& k, const glm::dvec3& pad, double pitchMm) {
   if (pad.y < k.depthFrontMm - 1e-9 || pad.y > k.depthBackMm + 1e-9) return false;
-  if (k.black || pad.y > k.wideDepthBackMm) {
-    return pad.x >= k.narrowLeftMm - 1e-9 && pad.x <= k.narrowRightMm + 1e-9;
-  }
-  return std::abs(pad.x - k.lateralMm) <= pitchMm / 2;
+  const LateralRange r = strikableWidthAt(k, pad.y, pitchMm);
+  return pad.x >= r.loMm - 1e-9 && pad.x <= r.hiMm + 1e-9;
 }
 
 std::string noteText(const Piece& piece, int i) {

@@ -179,9 +179,8 @@ std::optional<glm::dvec3> holdPoint(const HandModel& hand, Hand side, const Hand
   for (double press : {cfg.pressFraction, shallowest}) {
     for (int iy = -5; iy <= 3; ++iy) {
       const double y = std::clamp(cur.y + 8.0 * iy, key.depthFrontMm + kEdgeMm, key.depthBackMm - kEdgeMm);
-      const bool narrow = key.black || y > key.wideDepthBackMm;
-      const double xl = (narrow ? key.narrowLeftMm : key.lateralMm - kc.whiteKeyPitchMm / 2) + kEdgeMm;
-      const double xr = (narrow ? key.narrowRightMm : key.lateralMm + kc.whiteKeyPitchMm / 2) - kEdgeMm;
+      const LateralRange w = strikableWidthAt(key, y, kc.whiteKeyPitchMm);
+      const double xl = w.loMm + kEdgeMm, xr = w.hiMm - kEdgeMm;
       if (xl > xr) continue;
       for (int ix = -3; ix <= 3; ++ix) {
         const glm::dvec3 at(std::clamp(cur.x + 2.5 * ix, xl, xr), y, key.topZMm - press * key.travelMm);

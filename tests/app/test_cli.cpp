@@ -14,25 +14,11 @@
 namespace kenban {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
+using CliRun = test::ShellResult;  // stdout and stderr together
 
 std::string kenbanPath() { return (test::binaryDir() / "kenban").string(); }
 
-CliRun run(const std::string& args) {
-  const std::string cmd = kenbanPath() + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+CliRun run(const std::string& args) { return test::runShell(kenbanPath() + " " + args + " 2>&1"); }
 
 std::filesystem::path tempDir() {
   auto d = std::filesystem::temp_directory_path() /

@@ -26,25 +26,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // --- helpers -------------------------------------------------------------------------------------
-struct CliResult {
-  int status = -1;
-  std::string out;
-};
+using CliResult = test::ShellResult;
 
 // Runs kenban with its data and config folders in `home`; stderr joins stdout unless `stdoutOnly`.
 CliResult kenban(const fs::path& home, const std::string& args, bool stdoutOnly = false) {
-  const std::string cmd = "env XDG_DATA_HOME='" + (home / "data").string() + "' XDG_CONFIG_HOME='" +
-                          (home / "config").string() + "' " + (test::binaryDir() / "kenban").string() + " " +
-                          args + (stdoutOnly ? " 2>/dev/null" : " 2>&1");
-  CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return test::runShell("env XDG_DATA_HOME='" + (home / "data").string() + "' XDG_CONFIG_HOME='" +
+                        (home / "config").string() + "' " + (test::binaryDir() / "kenban").string() + " " + args +
+                        (stdoutOnly ? " 2>/dev/null" : " 2>&1"));
 }
 
 fs::path freshHome() {

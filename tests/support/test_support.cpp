@@ -1,5 +1,9 @@
 #include "test_support.h"
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -60,6 +64,18 @@ double handAgreement(const Piece& a, const Piece& b) {
   int same = 0;
   for (std::size_t i = 0; i < a.notes.size(); ++i) same += a.notes[i].hand == b.notes[i].hand;
   return static_cast<double>(same) / static_cast<double>(a.notes.size());
+}
+
+ShellResult runShell(const std::string& commandLine) {
+  ShellResult r;
+  FILE* p = popen(commandLine.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
 }
 
 }  // namespace kenban::test

@@ -23,6 +23,14 @@ std::filesystem::path binaryDir();
 std::vector<std::uint8_t> readBytes(const std::filesystem::path& p);
 std::string readText(const std::filesystem::path& p);
 
+// Runs a shell command line; its output (what it sends to stdout, and whatever the command line
+// itself redirects there) and its exit status (-1 when it did not exit normally).
+struct ShellResult {
+  int status = -1;
+  std::string out;
+};
+ShellResult runShell(const std::string& commandLine);
+
 // True when golden files are to be rewritten rather than verified (KENBAN_UPDATE_GOLDEN=1).
 bool updateGolden();
 
