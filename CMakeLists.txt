@@ -3,7 +3,7 @@ cmake_minimum_required(VERSION 3.25)
 project(kenban VERSION 0.1.0 LANGUAGES CXX)
 
 # --- options -------------------------------------------------------------
-option(KENBAN_WITH_RENDER "Build the window and renderer (render/)" OFF)
+option(KENBAN_WITH_RENDER "Build the window and renderer (render/)" ON)
 # KENBAN_WITH_USB (libusb device naming and hot-plug) is declared with kenban_midi below: it
 # defaults to ON when libusb-1.0 is found.
 option(KENBAN_WERROR "Treat warnings as errors" OFF)
@@ -95,6 +95,39 @@ if(KENBAN_WITH_USB)
   target_compile_definitions(kenban_midi PRIVATE KENBAN_HAVE_LIBUSB=1)
 endif()
 kenban_warnings(kenban_midi)
+
+# kenban_render (render/): the window. Three parts, so that what needs no GL is tested with none:
+#   render/model  the scene model: the session's snapshot turned into what a frame shows (pure)
+#   render/ui     the practice screen's Dear ImGui panels and their logic (ImGui, no GL)
+#   render/gl     the GL 3.3 scene, the window and offscreen contexts (GLFW, EGL), images and video
+if(KENBAN_WITH_RENDER)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+  pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+  pkg_check_modules(OPENGL REQUIRED IMPORTED_TARGET opengl)
+  function(kenban_render_part target dir)
+    file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/${dir}/*.cpp)
+    if(NOT _src)
+      return()
+    endif()
+    add_library(${target} STATIC ${_src})
+    target_include_directories(${target} PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(${target} PUBLIC ${ARGN})
+    kenban_warnings(${target})
+  endfunction()
+  kenban_render_part(kenban_scene model kenban_core)
+  kenban_render_part(kenban_ui ui kenban_core PkgConfig::IMGUI)
+  kenban_render_part(kenban_render gl kenban_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EGL
+                     PkgConfig::OPENGL ${CMAKE_DL_LIBS})
+  if(TARGET kenban_render)
+    target_compile_definitions(kenban_render PUBLIC GL_GLEXT_PROTOTYPES=1 GLFW_INCLUDE_NONE=1)
+    foreach(_part kenban_scene kenban_ui)
+      if(TARGET ${_part})
+        target_link_libraries(kenban_render PUBLIC ${_part})
+      endif()
+    endforeach()
+  endif()
+endif()
 
 # --- the default piece, generated from its text source and embedded -------------
 add_executable(kenban_score2mid tools/score2mid.cpp)

@@ -2,7 +2,7 @@
 # Installs what kenban needs to build and test on Debian 12, with apt-get, only where missing.
 # Usage: tools/setup.sh            (build dependencies)
 #        tools/setup.sh --tests    (also the test tools: clang with libFuzzer, Google Benchmark,
-#                                   jackd for the live MIDI tests)
+#                                   jackd for the live MIDI tests, Xvfb for the window tests)
 set -euo pipefail
 
 packages=(
@@ -10,9 +10,11 @@ packages=(
   libglm-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
   librtmidi-dev libusb-1.0-0-dev
+  libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
+  ffmpeg fluidsynth timgm6mb-soundfont
 )
 if [[ "${1:-}" == "--tests" ]]; then
-  packages+=(libbenchmark-dev clang libclang-rt-14-dev jackd2)
+  packages+=(libbenchmark-dev clang libclang-rt-14-dev jackd2 xvfb)
 fi
 
 missing=()

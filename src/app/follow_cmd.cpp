@@ -30,7 +30,7 @@
 #include "app/stop_signals.h"
 #include "follow/expected_score.h"
 #include "app/sounder.h"
-#include "app/take_stats_json.h"
+#include "app/take_files.h"
 #include "midi_io/live_input.h"
 #include "midi_io/replay.h"
 #include "midi_io/smf.h"
@@ -154,25 +154,6 @@ Checked check(const FollowArgs& a) {
     if (midi::Status s = midi::checkReplayOptions(c.replayOptions); !s) throw InputError(s.message());
   }
   return c;
-}
-
-// --- the take's files ---------------------------------------------------------------------------
-std::string localDate(std::time_t t) {
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-  return buf;
-}
-
-double medianTempoPercent(const std::vector<follow::TempoPoint>& curve) {
-  std::vector<double> v;
-  for (const follow::TempoPoint& p : curve) {
-    if (p.tempo > 0.0) v.push_back(100.0 / p.tempo);
-  }
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 // --- printing -----------------------------------------------------------------------------------
@@ -596,34 +577,6 @@ int runFollow(const FollowArgs& a) {
   const double wallSec = static_cast<double>(wallEndNs - wallStartNs) * 1e-9;
 
   // The take and its statistics, side by side.
-  Result<fs::path> midiPath = journal.finish();
-  if (!midiPath) {
-    std::cerr << "kenban follow: the take could not be written (its journal stays, to be recovered at the "
-                 "next start): " << midiPath.error().toString() << "\n";
-    return kExitInternal;
-  }
-  const follow::TakeStats stats = session.stats();
-  const double tempoPct = medianTempoPercent(stats.tempoCurve);
-  json statsJson = takeStatsJson(stats);
-  fs::path piecePath;
-  if (c.piece) {
-    std::error_code ec;
-    piecePath = fs::weakly_canonical(fs::absolute(a.piece), ec);
-    if (ec) piecePath = fs::absolute(a.piece);
-  }
-  statsJson["kenban_take"] = 1;
-  statsJson["date"] = localDate(std::time(nullptr) - static_cast<std::time_t>(wallSec));
-  statsJson["piece"] = c.piece ? json(piecePath.string()) : json(nullptr);
-  statsJson["mode"] = follow::followModeName(session.settings().follow.mode);
-  statsJson["hands"] = follow::handsToPlayName(c.hands);
-  statsJson["set_tempo_percent"] = a.tempoPercent;
-  statsJson["tempo_percent"] = number(tempoPct);
-  statsJson["take"] = midiPath.value().filename().string();
-  statsJson["events"] = events;
-  statsJson["notes_played"] = session.playedNotes();
-  statsJson["duration_s"] = durationSec;
-  statsJson["reanchors"] = session.reanchorCount();
-  statsJson["ended"] = ended;
   // What the input dropped or lost, counted, never silent.
   json inputCounts{{"ring_overflow", ring.overflowCount()}};
   if (live) {
@@ -633,10 +586,30 @@ int runFollow(const FollowArgs& a) {
     inputCounts["active_sensing"] = ls.activeSensing;
     inputCounts["sysex_cut"] = ls.truncated;
   }
-  statsJson["input_counts"] = inputCounts;
-  fs::path statsPath = midiPath.value();
-  statsPath.replace_extension(".json");
-  writeFileAtomic(statsPath, statsJson.dump(1) + "\n");
+  TakeInfo info;
+  if (c.piece) {
+    std::error_code ec;
+    info.piece = fs::weakly_canonical(fs::absolute(a.piece), ec);
+    if (ec) info.piece = fs::absolute(a.piece);
+  }
+  info.hands = c.hands;
+  info.setTempoPercent = a.tempoPercent;
+  info.durationSec = durationSec;
+  info.wallSec = wallSec;
+  info.events = events;
+  info.ended = ended;
+  info.inputCounts = inputCounts;
+  Result<TakeFiles> saved = saveTake(journal, session, info);
+  if (!saved) {
+    std::cerr << "kenban follow: the take could not be written (its journal stays, to be recovered at the "
+                 "next start): " << saved.error().toString() << "\n";
+    return kExitInternal;
+  }
+  const fs::path midiPathValue = saved.value().midi;
+  const fs::path statsPath = saved.value().stats;
+  const json& statsJson = saved.value().statsJson;
+  const follow::TakeStats stats = session.stats();
+  const double tempoPct = medianTempoPercent(stats.tempoCurve);
 
   // The report and the trace (checked before the take began).
   if (c.report) {
@@ -655,7 +628,7 @@ int runFollow(const FollowArgs& a) {
     report["duration_s"] = durationSec;
     report["wall_s"] = wallSec;
     report["events"] = events;
-    report["take"] = midiPath.value().string();
+    report["take"] = midiPathValue.string();
     report["stats"] = statsJson;
     writeFileAtomic(*c.report, report.dump(1) + "\n");
   }
@@ -684,7 +657,7 @@ int runFollow(const FollowArgs& a) {
     out["tempo_percent"] = number(tempoPct);
     out["reanchors"] = session.reanchorCount();
     out["input_counts"] = inputCounts;
-    out["take"] = midiPath.value().string();
+    out["take"] = midiPathValue.string();
     out["stats"] = statsPath.string();
     out["report"] = c.report ? json(c.report->string()) : json(nullptr);
     out["trace"] = c.trace ? json(c.trace->string()) : json(nullptr);
@@ -718,7 +691,7 @@ int runFollow(const FollowArgs& a) {
       os << "  fingering re-planned from where the hand was " << session.reanchorCount() << " times\n";
     }
   }
-  os << "  take: " << midiPath.value().string() << "\n";
+  os << "  take: " << midiPathValue.string() << "\n";
   os << "  statistics: " << statsPath.string() << "\n";
   if (c.report) os << "  report: " << c.report->string() << "\n";
   if (c.trace) os << "  trace: " << c.trace->string() << "\n";
