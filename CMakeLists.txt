@@ -151,7 +151,15 @@ add_custom_command(
 
 # --- executables ----------------------------------------------------------------
 file(GLOB KENBAN_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+if(NOT TARGET kenban_render)
+  # Without the renderer: no window and no `kenban render`.
+  list(FILTER KENBAN_APP_SRC EXCLUDE REGEX "/(window|render)_cmd\\.cpp$")
+endif()
 add_library(kenban_app STATIC ${KENBAN_APP_SRC} ${KENBAN_DEFAULT_CPP})
+if(TARGET kenban_render)
+  target_link_libraries(kenban_app PUBLIC kenban_render)
+  target_compile_definitions(kenban_app PUBLIC KENBAN_HAVE_RENDER=1)
+endif()
 target_include_directories(kenban_app PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_link_libraries(kenban_app PUBLIC kenban_core kenban_midi CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(kenban_app PRIVATE KENBAN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
@@ -165,6 +173,15 @@ add_executable(kenban_live_figures tools/live_figures.cpp)
 target_link_libraries(kenban_live_figures PRIVATE kenban_core kenban_midi)
 target_compile_definitions(kenban_live_figures PRIVATE KENBAN_CORPUS_DEFAULT="${CMAKE_SOURCE_DIR}/../shared/corpus")
 kenban_warnings(kenban_live_figures)
+
+# The window's figures: frame time in the busiest scene and input to pixels (tools/window_figures.cpp).
+if(TARGET kenban_render)
+  add_executable(kenban_window_figures tools/window_figures.cpp tests/support/xvfb_server.cpp)
+  target_include_directories(kenban_window_figures PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_link_libraries(kenban_window_figures PRIVATE kenban_app)
+  target_compile_definitions(kenban_window_figures PRIVATE KENBAN_CORPUS_DEFAULT="${CMAKE_SOURCE_DIR}/../shared/corpus")
+  kenban_warnings(kenban_window_figures)
+endif()
 
 # --- tests ------------------------------------------------------------------
 if(KENBAN_TESTS)

@@ -14,6 +14,10 @@
 #include "app/motion_io.h"
 #include "app/follow_cmd.h"
 #include "app/ports_cmd.h"
+#ifdef KENBAN_HAVE_RENDER
+#include "app/render_cmd.h"
+#include "app/window_cmd.h"
+#endif
 #include "app/send_cmd.h"
 #include "app/stats_cmd.h"
 #include "fingering/match_rates.h"
@@ -408,7 +412,8 @@ void addPlanOptions(CLI::App* sub, PlanArgs& a) {
 
 int run(int argc, char** argv) {
   CLI::App app{"kenban: a keyboard companion that plans piano fingering and hand motion.\n"
-               "Run `kenban COMMAND --help` for a command's options."};
+               "With no command it opens the window (the options below); run `kenban COMMAND --help`\n"
+               "for a command's options."};
   app.set_version_flag("--version", std::string("kenban ") + KENBAN_VERSION);
   app.require_subcommand(0, 1);
 
@@ -440,6 +445,12 @@ int run(int argc, char** argv) {
   CLI::App* stats = addStatsCommand(app, statsArgs);
   PortsArgs portsArgs;
   CLI::App* ports = addPortsCommand(app, portsArgs);
+#ifdef KENBAN_HAVE_RENDER
+  RenderArgs renderArgs;
+  CLI::App* renderCmd = addRenderCommand(app, renderArgs);
+  WindowArgs windowArgs;
+  addWindowOptions(app, windowArgs);
+#endif
 
   try {
     app.parse(argc, argv);
@@ -460,6 +471,9 @@ int run(int argc, char** argv) {
     if (*followCmd) return runFollow(followArgs);
     if (*stats) return runStats(statsArgs);
     if (*ports) return runPorts(portsArgs);
+#ifdef KENBAN_HAVE_RENDER
+    if (*renderCmd) return runRender(renderArgs);
+#endif
     if (*eval) {
       if (!evalArgs.corpus.empty()) {
         if (!evalArgs.files.empty()) throw InputError("eval: give either files or --corpus, not both");
@@ -467,8 +481,12 @@ int run(int argc, char** argv) {
       }
       return runEvalFiles(evalArgs);
     }
-    // No subcommand: the main job on the default piece.
+    // No subcommand: the window (without the renderer, the plan of the default piece).
+#ifdef KENBAN_HAVE_RENDER
+    return runWindow(windowArgs);
+#else
     return runPlan(PlanArgs{});
+#endif
   } catch (const InputError& e) {
     std::cerr << "kenban: " << e.what() << "\n";
     return kExitBadInput;
