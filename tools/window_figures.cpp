@@ -91,7 +91,11 @@ int main(int argc, char** argv) {
   std::vector<int> calls, bars;
   kenban::app::WindowHooks hooks;
   hooks.finishEachFrame = what == "frames";
-  if (what == "frames") hooks.barHorizonSec = 12.0f;  // 300 and more notes ahead
+  if (what == "frames") {
+    // 300 and more notes ahead, all of them in the bar field the camera frames (480 mm).
+    hooks.barHorizonSec = 28.0f;
+    hooks.barMmPerSec = 480.0f / hooks.barHorizonSec;
+  }
   hooks.onFrame = [&](const kenban::app::FrameReport& r) {
     work.push_back(r.workMs);
     interval.push_back(r.intervalMs);

@@ -14,7 +14,7 @@ void drawLabels(ImDrawList* drawList, std::span<const ScreenLabel> labels) {
     const ImVec2 at(l.xPx - size.x * 0.5f, l.yPx - size.y * 0.5f);
     const unsigned alpha = (l.rgba >> 24) & 0xffu;
     const ImU32 backing = IM_COL32(16, 18, 22, alpha * 3 / 4);
-    drawList->AddRectFilled(ImVec2(at.x - 3, at.y - 1), ImVec2(at.x + size.x + 3, at.y + size.y + 1), backing, 4.0f);
+    drawList->AddRectFilled(ImVec2(at.x - 3, at.y - 1), ImVec2(at.x + size.x + 3, at.y + size.y + 1), backing);
     drawList->AddText(at, l.rgba, l.text.c_str());
   }
 }

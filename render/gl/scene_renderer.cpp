@@ -96,15 +96,20 @@ void main() {
 }
 )";
 
+// Capsules are ray-cast: each instance draws its oriented bounding box (12 triangles, back faces
+// culled), and the fragment shader intersects the eye's ray with the capsule, discarding what
+// misses and writing the hit's depth. A software rasteriser pays per triangle, so a tessellated
+// capsule of hundreds of triangles would cost far more than these few pixels of arithmetic.
 constexpr const char* kCapsuleVs = R"(#version 330 core
-layout(location = 0) in vec3 aDir;   // unit offset in the capsule's frame (z along a -> b)
-layout(location = 1) in float aEnd;  // 0: around a, 1: around b
-layout(location = 2) in vec4 iA;     // a (mm), radius (mm)
+layout(location = 0) in vec3 aCorner;  // the box corner in the capsule's frame: x, y, z in -1..1
+layout(location = 1) in float aEnd;    // 0: the corner lies beyond a, 1: beyond b
+layout(location = 2) in vec4 iA;       // a (mm), radius (mm)
 layout(location = 3) in vec3 iB;
 layout(location = 4) in vec4 iColour;
 uniform mat4 uViewProj;
-out vec3 vNormal;
 out vec3 vWorld;
+flat out vec4 vA;
+flat out vec3 vB;
 out vec4 vColour;
 void main() {
   vec3 axis = iB - iA.xyz;
@@ -113,21 +118,77 @@ void main() {
   vec3 helper = abs(w.z) < 0.9 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
   vec3 u = normalize(cross(helper, w));
   vec3 v = cross(w, u);
-  vec3 n = aDir.x * u + aDir.y * v + aDir.z * w;
-  vec3 p = mix(iA.xyz, iB, aEnd) + iA.w * n;
+  // A little larger than the capsule, so that its silhouette never touches the box's edges.
+  float r = iA.w * 1.02;
+  vec3 p = mix(iA.xyz, iB, aEnd) + r * (aCorner.x * u + aCorner.y * v + aCorner.z * w);
   vWorld = p;
-  vNormal = n;
+  vA = iA;
+  vB = iB;
   vColour = iColour;
   gl_Position = uViewProj * vec4(p, 1.0);
 }
 )";
 
 constexpr const char* kCapsuleFs = R"(
-in vec3 vNormal;
 in vec3 vWorld;
+flat in vec4 vA;
+flat in vec3 vB;
 in vec4 vColour;
+uniform mat4 uViewProj;
 out vec4 fragColour;
-void main() { fragColour = vec4(shade(vColour.rgb, vNormal, vWorld), vColour.a); }
+void main() {
+  vec3 ro = uEye;
+  vec3 rd = normalize(vWorld - uEye);
+  vec3 a = vA.xyz;
+  float r = vA.w;
+  vec3 ba = vB - a;
+  vec3 oa = ro - a;
+  float baba = dot(ba, ba), bard = dot(ba, rd), baoa = dot(ba, oa), rdoa = dot(rd, oa), oaoa = dot(oa, oa);
+  // The infinite cylinder around the axis: A t^2 + 2 B t + C = 0 (scaled by |ba|^2).
+  float A = baba - bard * bard;
+  float B = baba * rdoa - baoa * bard;
+  float C = baba * oaoa - baoa * baoa - r * r * baba;
+  float h = B * B - A * C;
+  float t = -1.0;
+  vec3 n = vec3(0.0, 0.0, 1.0);
+  if (h >= 0.0 && A > 1e-6) {
+    t = (-B - sqrt(h)) / A;
+    float y = baoa + t * bard;
+    if (y > 0.0 && y < baba) {
+      vec3 q = oa + t * rd;
+      n = (q - ba * (y / baba)) / r;
+    } else {
+      t = -1.0;
+      // Past an end: the sphere there (the ray enters the capsule through it, or not at all).
+      vec3 c = y <= 0.0 ? a : vB;
+      vec3 oc = ro - c;
+      float b2 = dot(oc, rd), c2 = dot(oc, oc) - r * r, h2 = b2 * b2 - c2;
+      if (h2 >= 0.0) {
+        t = -b2 - sqrt(h2);
+        n = (oc + t * rd) / r;
+      }
+    }
+  } else {
+    // Along the axis (or a zero-length capsule): the nearer sphere.
+    for (int k = 0; k < 2; ++k) {
+      vec3 c = k == 0 ? a : vB;
+      vec3 oc = ro - c;
+      float b2 = dot(oc, rd), c2 = dot(oc, oc) - r * r, h2 = b2 * b2 - c2;
+      if (h2 >= 0.0) {
+        float tk = -b2 - sqrt(h2);
+        if (tk > 0.0 && (t < 0.0 || tk < t)) {
+          t = tk;
+          n = (oc + tk * rd) / r;
+        }
+      }
+    }
+  }
+  if (t <= 0.0) discard;
+  vec3 hit = ro + t * rd;
+  vec4 clip = uViewProj * vec4(hit, 1.0);
+  gl_FragDepth = clamp(0.5 * clip.z / clip.w + 0.5, 0.0, 1.0);
+  fragColour = vec4(shade(vColour.rgb, n, hit), vColour.a);
+}
 )";
 
 GLuint compile(GLenum type, const std::string& src, const char* name, std::string& error) {
@@ -198,33 +259,31 @@ void boxMesh(std::vector<float>& v, std::vector<unsigned>& idx) {
       nn[n] = side > 0 ? 1.0f : -1.0f;
       v.insert(v.end(), {p[0], p[1], p[2], nn[0], nn[1], nn[2]});
     }
-    idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    // Counter-clockwise seen from outside ((a, b, n) is right-handed), so back faces can be culled.
+    if (side > 0) idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    else idx.insert(idx.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
   }
 }
 
-// A unit capsule: rings of latitude from the pole at a (-z) to the pole at b (+z); the rings of
-// the lower half belong to a, those of the upper half to b, so the band between the two equators
-// is the cylinder. Vertex: direction (3), end (1).
+// The capsule's bounding box in its own frame: corners (x, y, z) in -1..1, z = -1 beyond a
+// (end 0) and +1 beyond b (end 1); triangles wound counter-clockwise seen from outside.
+// Vertex: corner (3), end (1).
 void capsuleMesh(std::vector<float>& v, std::vector<unsigned>& idx) {
-  constexpr int kAround = 18, kLat = 6;
-  constexpr float kPi = 3.14159265358979f;
-  int rings = 0;
-  for (int end = 0; end < 2; ++end) {
-    for (int i = 0; i <= kLat; ++i, ++rings) {
-      const float lat = (end == 0 ? -1.0f + static_cast<float>(i) / kLat : static_cast<float>(i) / kLat) * kPi / 2;
-      for (int j = 0; j < kAround; ++j) {
-        const float lon = 2 * kPi * static_cast<float>(j) / kAround;
-        v.insert(v.end(), {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat),
-                           static_cast<float>(end)});
-      }
-    }
+  for (int i = 0; i < 8; ++i) {
+    const float x = (i & 1) ? 1.0f : -1.0f, y = (i & 2) ? 1.0f : -1.0f, z = (i & 4) ? 1.0f : -1.0f;
+    v.insert(v.end(), {x, y, z, z > 0 ? 1.0f : 0.0f});
   }
-  for (int r = 0; r + 1 < rings; ++r) {
-    for (int j = 0; j < kAround; ++j) {
-      const unsigned a = static_cast<unsigned>(r * kAround + j), b = static_cast<unsigned>(r * kAround + (j + 1) % kAround);
-      const unsigned c = a + kAround, d = b + kAround;
-      idx.insert(idx.end(), {a, b, d, a, d, c});
-    }
+  // Each face as a quad of corner indices; the winding is fixed from the face's outward normal.
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
+  auto corner = [&](int i) { return glm::vec3(v[i * 4], v[i * 4 + 1], v[i * 4 + 2]); };
+  for (const auto& f : faces) {
+    const glm::vec3 p0 = corner(f[0]), p1 = corner(f[1]), p2 = corner(f[2]);
+    const glm::vec3 centre = (p0 + p2) * 0.5f;
+    const bool outward = glm::dot(glm::cross(p1 - p0, p2 - p0), centre) > 0.0f;
+    const unsigned q[4] = {static_cast<unsigned>(f[0]), static_cast<unsigned>(f[1]), static_cast<unsigned>(f[2]),
+                           static_cast<unsigned>(f[3])};
+    if (outward) idx.insert(idx.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+    else idx.insert(idx.end(), {q[0], q[2], q[1], q[0], q[3], q[2]});
   }
 }
 
@@ -484,7 +543,11 @@ void SceneRenderer::draw(const Scene& scene, const Camera& camera, int fbWidthPx
     ++drawCalls_;
   };
 
-  // Keys: opaque, glossy.
+  // Keys: opaque, glossy. Back faces culled here and below: half the triangles never reach the
+  // rasteriser.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   useProgram(g.boxProgram, 0.22f);
   g.box.upload(g.keys);
   drawMesh(g.box, g.keys.size());
@@ -495,7 +558,7 @@ void SceneRenderer::draw(const Scene& scene, const Camera& camera, int fbWidthPx
   g.box.upload(g.bars);
   drawMesh(g.box, g.bars.size());
   glDisable(GL_BLEND);
-  // Hands, solid.
+  // Hands, solid: the boxes' back faces culled, so each pixel is ray-cast once.
   useProgram(g.capsuleProgram, 0.08f);
   g.capsule.upload(g.solid);
   drawMesh(g.capsule, g.solid.size());
@@ -514,11 +577,13 @@ void SceneRenderer::draw(const Scene& scene, const Camera& camera, int fbWidthPx
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
   }
+  glDisable(GL_CULL_FACE);
   glBindVertexArray(0);
   glUseProgram(0);
 }
 
 // --- labels ---------------------------------------------------------------------------------
+constexpr float kBarLabelSec = 3.0f;  // bars are labelled with their finger up to this far ahead
 
 std::vector<ScreenLabel> SceneRenderer::labels(const Scene& scene, const Camera& camera, int w, int h) const {
   std::vector<ScreenLabel> out;
@@ -548,7 +613,8 @@ std::vector<ScreenLabel> SceneRenderer::labels(const Scene& scene, const Camera&
     }
     for (const NoteBar& b : scene.bars) {
       glm::vec3 lo, hi;
-      if (b.finger <= 0 || !barBox(scene, b, lo, hi)) continue;
+      // The fingers of the notes soon due: further away the numbers would only crowd each other.
+      if (b.finger <= 0 || b.onsetInSec > kBarLabelSec || !barBox(scene, b, lo, hi)) continue;
       put({(lo.x + hi.x) / 2, lo.y + 7.0f, hi.z}, std::to_string(b.finger), b.expected ? 0xffffffffu : 0x80ffffffu);
     }
   }

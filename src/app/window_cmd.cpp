@@ -447,6 +447,7 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
   app.renderer = render::SceneRenderer::create(app.config.keyboard, app.config.hand, error);
   if (!app.renderer) app.addError("cannot draw the scene: " + error);
   if (hooks.barHorizonSec > 0.0f) app.sceneOptions.barHorizonSec = hooks.barHorizonSec;
+  if (hooks.barMmPerSec > 0.0f) app.sceneOptions.barMmPerSec = hooks.barMmPerSec;
   app.camera = render::Camera::forKeyboard(app.config.keyboard, app.sceneOptions.barHorizonSec * app.sceneOptions.barMmPerSec);
   const midi::UserDirs dirs = midi::userDirs();
   app.recentFile = dirs.config / "recent.txt";

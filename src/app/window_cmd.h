@@ -43,7 +43,8 @@ struct FrameReport {
 struct WindowHooks {
   std::function<void(const FrameReport&)> onFrame;
   bool finishEachFrame = false;  // glFinish before the swap, so that workMs is the whole frame
-  float barHorizonSec = 0.0f;    // > 0: bars this far ahead (a busier scene)
+  float barHorizonSec = 0.0f;    // > 0: bars this far ahead (a busier scene) ...
+  float barMmPerSec = 0.0f;      // ... at this scale (> 0)
 };
 
 void addWindowOptions(CLI::App& app, WindowArgs& a);
