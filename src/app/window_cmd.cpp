@@ -60,6 +60,7 @@ struct Checked {
   std::optional<follow::FollowMode> mode;
   follow::HandsToPlay hands = follow::HandsToPlay::Both;
   std::optional<fs::path> screenshot;
+  render::CameraPreset camera = render::CameraPreset::Player;
 };
 
 Checked check(const WindowArgs& a) {
@@ -75,6 +76,10 @@ Checked check(const WindowArgs& a) {
   const std::optional<midi::MidiApi> api = midi::parseMidiApi(a.api);
   if (!api) throw InputError("--api " + a.api + ": must be default, alsa or jack");
   c.api = *api;
+  if (a.camera == "player") c.camera = render::CameraPreset::Player;
+  else if (a.camera == "top") c.camera = render::CameraPreset::Top;
+  else if (a.camera == "side") c.camera = render::CameraPreset::Side;
+  else throw InputError("--camera " + a.camera + ": must be player, top or side");
   if (!a.mode.empty()) {
     if (a.mode == "wait") c.mode = follow::FollowMode::Wait;
     else if (a.mode == "follow") c.mode = follow::FollowMode::Follow;
@@ -396,6 +401,7 @@ void addWindowOptions(CLI::App& app, WindowArgs& a) {
   app.add_option("--screenshot", a.screenshot, "The window: save the frame at --at seconds as a PNG, then exit");
   app.add_option("--at", a.atSec, "With --screenshot: seconds after the start (default 2)");
   app.add_option("--size", a.size, "The window's size in pixels, WIDTHxHEIGHT; default 1280x720");
+  app.add_option("--camera", a.camera, "The window: the view, player (default), top or side");
   app.add_option("--hand", a.hand, "The window: hand model, a preset or a file; default adult-medium");
   app.add_option("--input", a.input, "The window: MIDI input port (number, name or part); default the last used");
   app.add_option("--api", a.api, "The window: MIDI system: default (ALSA, else JACK), alsa or jack");
@@ -448,7 +454,11 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
   if (!app.renderer) app.addError("cannot draw the scene: " + error);
   if (hooks.barHorizonSec > 0.0f) app.sceneOptions.barHorizonSec = hooks.barHorizonSec;
   if (hooks.barMmPerSec > 0.0f) app.sceneOptions.barMmPerSec = hooks.barMmPerSec;
-  app.camera = render::Camera::forKeyboard(app.config.keyboard, app.sceneOptions.barHorizonSec * app.sceneOptions.barMmPerSec);
+  app.camera = render::Camera::forKeyboard(app.config.keyboard, app.sceneOptions.barHorizonSec * app.sceneOptions.barMmPerSec,
+                                           c.camera);
+  app.ui.camera = c.camera == render::CameraPreset::Top    ? ui::CameraPreset::Top
+                  : c.camera == render::CameraPreset::Side ? ui::CameraPreset::Side
+                                                           : ui::CameraPreset::Player;
   const midi::UserDirs dirs = midi::userDirs();
   app.recentFile = dirs.config / "recent.txt";
   if (auto e = app.recent.load(app.recentFile)) app.addError(*e);

@@ -24,6 +24,7 @@ struct WindowArgs {
   std::string screenshot;   // FILE.png: save the frame at --at seconds, then exit
   double atSec = 2.0;
   std::string size = "1280x720";
+  std::string camera = "player";  // player, top, side
   std::string hand;         // a preset or a file
   std::string input;        // MIDI input: number, name or part of a name; default the last used
   std::string api = "default";
