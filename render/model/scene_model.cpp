@@ -240,8 +240,8 @@ Scene SceneModel::build(const session::SessionSnapshot& snapshot, const Piece& p
                         std::span<const int> fingers, const SceneOptions& options,
                         follow::HandsToPlay practised, bool freePlay) {
   Scene scene;
-  // Free play's piece and motion are in performance seconds (the snapshot's positionSec counts from
-  // the follower's own start there), so its timeline is the clock.
+  // Free play's piece and motion are in performance seconds (the session's snapshot says so in
+  // positionSec too; nowSec is the same there).
   const double pos = freePlay ? snapshot.nowSec : snapshot.positionSec;
   scene.positionSec = pos;
   scene.lowestPitch = keyboard_.lowest();

@@ -490,7 +490,8 @@ SessionSnapshot Session::snapshot(std::int64_t nowNs) {
   const follow::FollowState st = follower_->state(s.nowSec);
   s.mode = settings_.follow.mode;
   s.phase = st.phase;
-  s.positionSec = st.positionSec;
+  // Free play has no score: its timeline (the played notes, their motion) is performance time.
+  s.positionSec = freePlay_ ? s.nowSec : st.positionSec;
   s.chord = st.chord;
   s.heldChord = st.heldChord;
   s.bar = st.bar;
