@@ -430,7 +430,8 @@ void panelHand(Ctx& c) {
   keep(c, "hand.file");
   float look = static_cast<float>(finite(m.lookAheadSec) ? m.lookAheadSec : 2.0);
   ImGui::SetNextItemWidth(-90.0f * c.scale);
-  if (ImGui::SliderFloat("Look-ahead", &look, 0.5f, 5.0f, "%.1f s")) c.actions.lookAheadSec = look;
+  // The guide hand's lead: within the motion the session plans ahead (2.5 s).
+  if (ImGui::SliderFloat("Look-ahead", &look, 0.1f, 2.0f, "%.1f s")) c.actions.lookAheadSec = look;
   keep(c, "hand.lookahead");
 }
 
@@ -447,6 +448,9 @@ void panelView(Ctx& c) {
     ImGui::EndCombo();
   }
   keep(c, "view.camera");
+  // Choosing the preset again puts the view back where the preset has it.
+  if (ImGui::Button("Reset view")) c.actions.camera = st.camera;
+  keep(c, "view.reset");
   ImGui::Checkbox("Finger numbers", &st.fingerNumbers);
   keep(c, "view.fingers");
   ImGui::Checkbox("Guide hands", &st.showGuide);
@@ -654,7 +658,9 @@ void drawHelp(Ctx& c) {
                            {"Left / Right", "seek back / ahead"},
                            {"Up / Down", "tempo +5 % / -5 %"},
                            {"H or F1", "this help"},
-                           {"Esc", "close, or back to the start"}};
+                           {"Esc", "close, or back to the start"},
+                           {"Mouse drag", "turn the view (View: Reset view goes back)"},
+                           {"Mouse wheel", "zoom"}};
   if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_RowBg)) {
     for (const auto& r : rows) {
       ImGui::TableNextRow();

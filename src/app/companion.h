@@ -52,7 +52,7 @@ struct TakeSettings {
   double leadInBeats = 0.0;
   std::optional<follow::LoopRange> loop;
   double startScoreSec = 0.0;
-  double lookAheadSec = 2.0;
+  double lookAheadSec = 2.5;     // the motion planned ahead (the guide hand leads by up to 2 s)
   std::string replay;           // Demo: this MIDI file is played in as if live; empty: the keyboard
   std::shared_ptr<const midi::SmfFile> replayData;  // ... or this one, already read (named by `replay`)
   double replaySpeed = 1.0;

@@ -329,7 +329,7 @@ void apply(App& app, const ui::UiActions& a, std::int64_t nowNs, GLFWwindow* win
     app.customHand = *a.handFile;
     reloadHand(app, *a.handFile);
   }
-  if (a.lookAheadSec) app.sceneOptions.guideLeadSec = std::clamp(*a.lookAheadSec, 0.05, 1.9);
+  if (a.lookAheadSec) app.sceneOptions.guideLeadSec = std::clamp(*a.lookAheadSec, 0.1, 2.0);
   if (a.selectInput && *a.selectInput >= 0) {
     const InputStatus in = app.companion->inputStatus();
     if (*a.selectInput < static_cast<int>(in.ports.size())) {
@@ -619,7 +619,13 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
     ++frame;
     if (a.quitAfterSec > 0.0 && static_cast<double>(nowNs - t0) * 1e-9 >= a.quitAfterSec) break;
   }
-  app.companion.reset();  // a take still running is saved
+  // A take still running is saved; where it went is said on the terminal too.
+  app.companion->stop(stepped ? t0 + static_cast<std::int64_t>(std::llround(frame * intervalSec * 1e9)) : steadyNs());
+  for (const std::string& m : app.companion->takeMessages()) {
+    if (m.rfind("take saved", 0) == 0) std::cout << "kenban: " << m << "\n";
+  }
+  for (const std::string& e : app.companion->takeErrors()) std::cerr << "kenban: " << e << "\n";
+  app.companion.reset();
   app.renderer.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
