@@ -21,6 +21,7 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl2.h>
 #include <backends/imgui_impl_opengl3.h>
 
 #include "app/common.h"
@@ -390,6 +391,75 @@ void cameraInput(App& app) {
   if (io.MouseWheel != 0.0f) app.camera.zoom(io.MouseWheel);
 }
 
+// Where the window opens but OpenGL 3.3 does not (an old driver, a remote desktop): a plain
+// window with whatever OpenGL there is, drawn by ImGui's OpenGL 2 backend, says so, and offers
+// what still works. False when not even that window opens.
+bool showNoGl33(const WindowArgs& a, const Checked& c, const std::string& why) {
+  if (glfwInit() != GLFW_TRUE) return false;
+  glfwDefaultWindowHints();
+  glfwWindowHint(GLFW_VISIBLE, a.hidden ? GLFW_FALSE : GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(c.width, c.height, "kenban", nullptr, nullptr);
+  if (!window) return false;
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string found = std::string(version ? version : "?") + " (" + (renderer ? renderer : "?") + ")";
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL2_Init();
+  const auto start = Clock::now();
+  bool saved = false;
+  while (!glfwWindowShouldClose(window)) {
+    glfwPollEvents();
+    ImGui_ImplOpenGL2_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x / 2, io.DisplaySize.y / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowSize(ImVec2(std::min(640.0f, io.DisplaySize.x - 20), 0), ImGuiCond_Always);
+    ImGui::Begin("kenban needs OpenGL 3.3", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    ImGui::TextWrapped("The 3D window needs OpenGL 3.3, and this display offers OpenGL %s.", found.c_str());
+    ImGui::TextWrapped("%s", why.c_str());
+    ImGui::Spacing();
+    ImGui::TextWrapped("Everything else works without it: `kenban follow` follows you at the keyboard and records "
+                       "your takes, `kenban plan` plans fingerings, and `kenban render` draws this window's "
+                       "picture into a video with no display.");
+    if (ImGui::Button("Quit")) glfwSetWindowShouldClose(window, GLFW_TRUE);
+    ImGui::End();
+    ImGui::Render();
+    int fbw = 0, fbh = 0;
+    glfwGetFramebufferSize(window, &fbw, &fbh);
+    glViewport(0, 0, fbw, fbh);
+    glClearColor(0.1f, 0.1f, 0.12f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    if (c.screenshot && elapsed >= 0.3 && !saved) {
+      render::Image img{fbw, fbh, std::vector<std::uint8_t>(static_cast<std::size_t>(fbw) * fbh * 4)};
+      std::vector<std::uint8_t> px(img.rgba.size());
+      glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      glReadPixels(0, 0, fbw, fbh, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+      const std::size_t row = static_cast<std::size_t>(fbw) * 4;
+      for (int y = 0; y < fbh; ++y) std::copy_n(px.data() + static_cast<std::size_t>(fbh - 1 - y) * row, row, img.rgba.data() + y * row);
+      for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+      (void)render::writePng(*c.screenshot, img);
+      saved = true;
+      glfwSetWindowShouldClose(window, GLFW_TRUE);
+    }
+    if (a.quitAfterSec > 0.0 && elapsed >= a.quitAfterSec) glfwSetWindowShouldClose(window, GLFW_TRUE);
+    glfwSwapBuffers(window);
+  }
+  ImGui_ImplOpenGL2_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  return true;
+}
+
 }  // namespace
 
 void addWindowOptions(CLI::App& app, WindowArgs& a) {
@@ -427,6 +497,10 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
   std::string error;
   std::unique_ptr<render::GlContext> context =
       render::GlContext::createWindow(c.width, c.height, "kenban", !a.hidden, error);
+  if (!context && error.rfind("OpenGL 3.3 is not available", 0) == 0 && showNoGl33(a, c, error)) {
+    std::cerr << "kenban: " << error << "\n";
+    return kExitInternal;
+  }
   if (!context) {
     std::cerr << "kenban: cannot open the window: " << error
               << "\n(`kenban plan` plans with no window; `kenban render` draws frames with no display)\n";
