@@ -586,7 +586,13 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
     }
     for (const session::NoteReport& r : ev.reports) app.model->report(r);
     for (std::string& e : comp.takeErrors()) app.addError(e);
-    for (std::string& m : comp.takeMessages()) app.messages.push_back(std::move(m));
+    for (std::string& m : comp.takeMessages()) {
+      // A device back: its "disconnected" banner goes (the reconnection is in the status line).
+      if (m.find(" reconnected") != std::string::npos) {
+        std::erase_if(app.errors, [](const std::string& e) { return e.find(" disconnected;") != std::string::npos; });
+      }
+      app.messages.push_back(std::move(m));
+    }
     if (app.messages.size() > 4) app.messages.erase(app.messages.begin(), app.messages.end() - 4);
     if (const session::Session* s = comp.session()) {
       app.pieceDurationSec = s->freePlay() ? 0.0 : pieceLength(s);
