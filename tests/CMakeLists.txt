@@ -30,7 +30,8 @@ kenban_test(test_follow follow kenban_follow kenban_midi)
 kenban_test(test_session session kenban_session kenban_midi)
 kenban_test(test_app app kenban_app nlohmann_json::nlohmann_json)
 if(TARGET test_app)
-  target_sources(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/xvfb_server.cpp)  # the window's tests
+  target_sources(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/xvfb_server.cpp
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/support/jack_server.cpp)  # the window's tests
 endif()
 # The window (render/): the scene model and the practice screen's logic with no window, and the
 # GL scene drawn offscreen (EGL surfaceless, else a hidden window under $DISPLAY) and compared.

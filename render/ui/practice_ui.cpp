@@ -238,8 +238,17 @@ void drawTopBar(Ctx& c) {
     ImGui::TextColored(kAmber, "| loop %.1f-%.1f s", at(m.loopA), at(m.loopB));
   }
   ImGui::SameLine();
-  ImGui::TextColored(kDim, "| %s", m.pieceName.empty() ? "(built-in piece)" : m.pieceName.c_str());
   const float right = io.DisplaySize.x - 150.0f * s;
+  {
+    // The piece's name, shortened to the room left before Help and Quit.
+    std::string name = "| " + (m.pieceName.empty() ? std::string("(built-in piece)") : m.pieceName);
+    const float room = right - ImGui::GetCursorPosX() - 8.0f * s;
+    if (ImGui::CalcTextSize(name.c_str()).x > room) {
+      while (name.size() > 3 && ImGui::CalcTextSize((name + "...").c_str()).x > room) name.pop_back();
+      name += "...";
+    }
+    if (room > 20.0f * s) ImGui::TextColored(kDim, "%s", name.c_str());
+  }
   if (ImGui::GetCursorPosX() < right) ImGui::SameLine(right);
   else ImGui::SameLine();
   if (ImGui::Button("Help")) c.state.help = !c.state.help;

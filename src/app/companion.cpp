@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "app/take_files.h"
 #include "midi_io/user_dirs.h"
@@ -150,6 +151,7 @@ void Companion::start(const TakeSettings& settings, std::int64_t nowNs) {
 void Companion::stop(std::int64_t nowNs) {
   if (state_ == CompanionState::Starting) {
     starting_ = {};
+    held_.clear();
     state_ = piece_ ? CompanionState::Ready : CompanionState::NoPiece;
     return;
   }
@@ -176,7 +178,9 @@ session::SessionSnapshot Companion::snapshot(std::int64_t nowNs) {
 // --- takes -----------------------------------------------------------------------------------------
 void Companion::beginTake(std::unique_ptr<session::Session> s, std::int64_t nowNs) {
   take_ = std::move(s);
-  const std::int64_t startNs = nowNs + (config_.steppedClock ? 0 : 20'000'000);  // a moment to get going
+  std::int64_t startNs = nowNs + (config_.steppedClock ? 0 : 20'000'000);  // a moment to get going
+  // Notes played while the take's plan was being made belong to it: it starts with the first.
+  if (!held_.empty()) startNs = std::min(startNs, held_.front().timeNs);
   takeStartNs_ = startNs;
   takeWallStartNs_ = steadyNs();
   takeEvents_ = 0;
@@ -201,6 +205,9 @@ void Companion::beginTake(std::unique_ptr<session::Session> s, std::int64_t nowN
   take_->start(startNs);
   state_ = CompanionState::Running;
   progressText_.clear();
+  FrameEvents shown;  // (their keys were shown as they came)
+  for (const midi::MidiEvent& e : held_) feed(e, shown);
+  held_.clear();
 }
 
 void Companion::endTake(std::int64_t nowNs, const std::string& why) {
@@ -321,7 +328,15 @@ void Companion::drain(std::int64_t nowNs, FrameEvents& out) {
   }
   for (;;) {
     const std::size_t n = replayRing_.popInto(batch_);
-    if (n == 0) break;
+    if (n == 0) {
+      // On a stepped clock every event due by now must be here before the frame goes on: the
+      // replay pushes in time order, so that is when one beyond now has come, or it has finished.
+      const bool waiting = config_.steppedClock && replay_ && !replay_->finished() &&
+                           (pending_.empty() || pending_.back().timeNs <= nowNs);
+      if (!waiting) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      continue;
+    }
     pending_.insert(pending_.end(), batch_.begin(), batch_.begin() + static_cast<long>(n));
   }
   // Live, every replayed event is due when it arrives; on a stepped clock when the time reaches it.
@@ -332,6 +347,14 @@ void Companion::drain(std::int64_t nowNs, FrameEvents& out) {
 }
 
 void Companion::feed(const midi::MidiEvent& e, FrameEvents& out) {
+  if (state_ == CompanionState::Starting) {
+    // The take's plan is being made: its first notes wait for it (shown on the keys already).
+    const bool on = e.isNoteOn() && e.bytes[2] > 0;
+    const bool off = e.isNoteOff() || (e.isNoteOn() && e.bytes[2] == 0);
+    if (on || off) out.keys.push_back({e.bytes[1] & 0x7F, on, 0.0, e.timeNs});
+    if (held_.size() < 100000) held_.push_back(e);
+    return;
+  }
   recentEventNs_.push_back(e.timeNs);
   if (recentEventNs_.size() > 100000) recentEventNs_.pop_front();
   const bool on = e.isNoteOn() && e.bytes[2] > 0;

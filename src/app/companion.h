@@ -173,6 +173,7 @@ class Companion {
   std::unique_ptr<midi::ReplaySource> replay_;
   std::optional<midi::SmfFile> replayFile_;
   std::deque<midi::MidiEvent> pending_;  // stepped clock: replayed events not yet due
+  std::vector<midi::MidiEvent> held_;    // played while the take's plan was being made
   std::unique_ptr<midi::TakeJournal> journal_;
   Sounder sounder_;
   bool sounderOpen_ = false;

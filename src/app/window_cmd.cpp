@@ -573,6 +573,12 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
     const std::int64_t nowNs = stepped ? t0 + static_cast<std::int64_t>(std::llround(frame * intervalSec * 1e9)) : frameStartNs;
     glfwPollEvents();
     Companion& comp = *app.companion;
+    // On the stepped clock the take's time stands still while the piece is being planned, so that
+    // the frame at --at is the same however long the planning took.
+    while (stepped && comp.state() == CompanionState::Loading) {
+      comp.frame(nowNs);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
     if (app.pendingStart && comp.state() == CompanionState::Ready) {
       comp.start(*app.pendingStart, nowNs);
       app.model->clear();

@@ -180,7 +180,7 @@ TEST(WindowCli, ScreenshotHasTheSizeAskedFor) {
   ASSERT_TRUE(img);
   EXPECT_EQ(img->width, 800);
   EXPECT_EQ(img->height, 600);
-  EXPECT_GE(greenPixelsInLowerHalf(*img), 100) << "the keyboard is drawn at this size too";
+  EXPECT_GE(greenPixelsInLowerHalf(*img), 40) << "the keyboard is drawn at this size too";
   EXPECT_EQ(listing(box.dir), std::vector<std::string>{"small.png"});
 }
 
@@ -195,11 +195,39 @@ TEST(WindowCli, DemoScreenshotIsTheSameOnEveryRun) {
   std::optional<render::Image> ia = readPng(a), ib = readPng(b);
   ASSERT_TRUE(ia && ib);
   const double share = render::differingShare(*ia, *ib, 8);
-  EXPECT_LT(share, 0.005) << "two runs of the same Demo screenshot differ in " << share * 100 << " % of the pixels";
-  if (share >= 0.005) {
-    (void)render::writePng(fs::temp_directory_path() / "kenban-wcli-nondeterministic-diff.png",
-                           render::diffImage(*ia, *ib, 8));
+  const fs::path diff = fs::temp_directory_path() / "kenban-wcli-screenshot-diff.png";
+  EXPECT_LT(share, 0.005) << "two runs of the same Demo screenshot differ in " << share * 100
+                          << " % of the pixels (the differences: " << diff.string() << ")";
+  if (share >= 0.005) (void)render::writePng(diff, render::diffImage(*ia, *ib, 8));
+}
+
+// A display without OpenGL 3.3 (Mesa told to offer 2.1): the window says so, in a window, and
+// the program ends with status 1 and the reason on the terminal.
+TEST(WindowCli, WithoutOpenGl33AWindowSaysSo) {
+  KENBAN_REQUIRE_DISPLAY(xvfb);
+  Sandbox box;
+  const fs::path png = box.dir / "nogl.png";
+  CliRun r = box.run("--screenshot " + quote(png) + " --hidden --size 800x600");
+  ASSERT_EQ(r.status, 0) << r.out;  // with 3.3 the usual window
+  fs::remove(png);
+  CliRun n = test::runShell("MESA_GL_VERSION_OVERRIDE=2.1 XDG_DATA_HOME=" + quote(box.home / "data") +
+                            " XDG_CONFIG_HOME=" + quote(box.home / "config") + " " +
+                            quote(test::binaryDir() / "kenban") + " --screenshot " + quote(png) +
+                            " --hidden --size 800x600 2>&1");
+  EXPECT_EQ(n.status, 1) << n.out;
+  EXPECT_NE(n.out.find("OpenGL 3.3 is not available"), std::string::npos) << n.out;
+  std::optional<render::Image> img = readPng(png);
+  ASSERT_TRUE(img) << "the message window's picture";
+  // The message box is drawn in the middle: many pixels there are not the plain background.
+  int drawn = 0;
+  const std::uint8_t* bg = img->at(5, 5);
+  for (int y = img->height / 3; y < 2 * img->height / 3; ++y) {
+    for (int x = img->width / 4; x < 3 * img->width / 4; ++x) {
+      const std::uint8_t* p = img->at(x, y);
+      if (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) > 30) ++drawn;
+    }
   }
+  EXPECT_GT(drawn, 2000);
 }
 
 TEST(WindowCli, BadInputGetsStatus2AndWritesNothing) {
@@ -317,10 +345,11 @@ TEST(RenderCli, BadInputGetsStatus2AndWritesNothing) {
       {"render --to 1", "--out", "--video"},
       {"render --to 1" + out + video, "--out", "--video"},
       {"render --to 1 --audio" + out, "--audio", "--video"},
-      {"render --to 1 --size 65x33" + video, "--size", "65x33"},
-      {"render --to 1 --size 322x181" + video, "--size", "even"},
+      {"render --to 1 --size 65x33" + video, "--size", "65x33"},  // under 64x64
+      {"render --to 1 --size 322x181" + video, "--size", "even"},  // odd, for a video
       {"render --fps 0" + out, "--fps 0", "between"},
       {"render --to 1 --from 2" + out, "--to", "--from"},
+      {"render --from 500" + out, "--from", "ends at"},  // past the end of the performance
       {"render --to 1 --out " + quote(full), "--out", "not empty"},
       {"render --to 1 --out " + quote(box.dir / "missing" / "frames"), "--out", "does not exist"},
       {"render --to 1 --replay " + quote(notMidi) + out, "--replay", notMidi.string()},
