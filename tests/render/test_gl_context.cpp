@@ -2,6 +2,10 @@
 // an error value, not a crash.
 #include <gtest/gtest.h>
 
+#include <GLFW/glfw3.h>
+
+#include "xvfb_server.h"
+
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -47,9 +51,10 @@ TEST(GlContext, OffscreenIsOpenGl33Core) {
 
 // With a display (Xvfb), a hidden window is a 3.3 core context too.
 TEST(GlContext, HiddenWindowWhereThereIsADisplay) {
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display) GTEST_SKIP() << "no $DISPLAY (run under Xvfb to test windows)";
+  // The display set, else a private Xvfb for this test.
+  test::XvfbServer xvfb;
   std::string why;
+  if (!xvfb.start(why)) GTEST_SKIP() << "no X display for a window: " << why;
   auto ctx = GlContext::createWindow(320, 200, "kenban test", false, why);
   ASSERT_TRUE(ctx) << why;
   EXPECT_TRUE(ctx->isWindow());
@@ -60,6 +65,9 @@ TEST(GlContext, HiddenWindowWhereThereIsADisplay) {
   EXPECT_GT(h, 0);
   EXPECT_GE(ctx->contentScale(), 1.0f);
   ctx->swapBuffers();
+  // GLFW lets go of the display before the test's X server goes.
+  ctx.reset();
+  glfwTerminate();
 }
 
 TEST(GlContext, AWindowWithNoDisplayIsAnError) {
