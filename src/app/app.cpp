@@ -30,13 +30,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-std::string pct(double v) { return std::isnan(v) ? "   -  " : fmt("%5.1f%%", 100.0 * v); }
+std::string pct(double v) { return std::isnan(v) ? "   -  " : num("%5.1f%%", 100.0 * v); }
 
 // --- plan ------------------------------------------------------------------------------------
 struct PlanArgs {
@@ -64,7 +58,7 @@ void printHandListing(std::ostream& os, const Piece& piece, const std::vector<in
   os << handName(h) << " hand, " << count << " notes:\n";
   const int perLine = 12;
   for (std::size_t i = 0; i < chords.size(); ++i) {
-    if (i % perLine == 0) os << (i ? "\n" : "") << fmt("%9.3f s ", chords[i].onsetSec);
+    if (i % perLine == 0) os << (i ? "\n" : "") << num("%9.3f s ", chords[i].onsetSec);
     std::string names, fingers;
     for (std::size_t k = 0; k < chords[i].notes.size(); ++k) {
       const Note& n = piece.notes[chords[i].notes[k]];
@@ -83,7 +77,7 @@ void printHandListing(std::ostream& os, const Piece& piece, const std::vector<in
 
 int runPlan(const PlanArgs& a) {
   if (!(a.fps >= 1.0 && a.fps <= 1000.0)) {
-    throw InputError("--fps " + fmt("%g", a.fps) + ": must be between 1 and 1000 frames per second");
+    throw InputError("--fps " + num("%g", a.fps) + ": must be between 1 and 1000 frames per second");
   }
   if (!a.motionOut.empty()) {
     const std::string ext = std::filesystem::path(a.motionOut).extension().string();
@@ -183,8 +177,8 @@ int runPlan(const PlanArgs& a) {
   os << "  cost model: " << a.cost << (a.costConfig.empty() ? "" : " (" + a.costConfig + ")")
      << ", hand: " << hand.name << ", keyboard: " << keyboard.lowest() << ".." << keyboard.highest()
      << "\n";
-  os << "  planned " << total << " notes in " << fmt("%.3f", sec * 1000.0) << " ms";
-  if (sec > 0) os << " (" << fmt("%.0f", total / sec) << " notes/s)";
+  os << "  planned " << total << " notes in " << num("%.3f", sec * 1000.0) << " ms";
+  if (sec > 0) os << " (" << num("%.0f", total / sec) << " notes/s)";
   os << "\n";
   if (!a.fingeringOut.empty()) os << "  fingering written to " << a.fingeringOut << " (PIG format)\n";
   if (motion) {
@@ -193,8 +187,8 @@ int runPlan(const PlanArgs& a) {
     if (motion->notesOfConcern.size() > shownM) {
       os << "motion: ... and " << motion->notesOfConcern.size() - shownM << " more\n";
     }
-    os << "  motion: " << motion->frameTimes.size() << " frames at " << fmt("%g", motion->fps)
-       << " fps in " << fmt("%.3f", motionSec * 1000.0) << " ms";
+    os << "  motion: " << motion->frameTimes.size() << " frames at " << num("%g", motion->fps)
+       << " fps in " << num("%.3f", motionSec * 1000.0) << " ms";
     if (!a.motionOut.empty()) os << ", written to " << a.motionOut;
     os << "\n";
     if (motion->heldReleasedEarly > 0) {
@@ -204,7 +198,7 @@ int runPlan(const PlanArgs& a) {
   }
   if (report) {
     os << checkText(*report);
-    os << "  checked in " << fmt("%.3f", checkSec * 1000.0) << " ms";
+    os << "  checked in " << num("%.3f", checkSec * 1000.0) << " ms";
     if (!a.reportOut.empty()) os << ", report written to " << a.reportOut;
     os << "\n";
   }
@@ -378,7 +372,7 @@ int runEvalCorpus(const EvalArgs& a) {
   };
   for (const auto& [g, reps] : byGroup) groupLine(g, meanReport(reps));
   groupLine("all", overall);
-  os << "  planned " << plannedNotes << " notes in " << fmt("%.1f", planSec * 1000.0) << " ms\n";
+  os << "  planned " << plannedNotes << " notes in " << num("%.1f", planSec * 1000.0) << " ms\n";
   return kExitOk;
 }
 

@@ -1,6 +1,8 @@
 // Sections: config folder, pieces, hand and keyboard, plan options, atomic output.
 #include "app/common.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -165,6 +167,12 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
     std::filesystem::remove(tmp, ec);
     throw InputError(path.string() + ": cannot replace the file: " + ec.message());
   }
+}
+
+std::string num(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
 }
 
 }  // namespace kenban::app

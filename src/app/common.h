@@ -42,6 +42,9 @@ HandModel loadHand(const std::string& presetOrFile);
 Keyboard loadKeyboard(const std::string& presetOrFile);
 PlanOptions loadPlanOptions(const std::string& costKind, const std::string& costConfigFile);
 
+// One number as printf's `format` (one conversion of a double) writes it: "%.1f", "%g" ...
+std::string num(const char* format, double v);
+
 // Writes `text` to `path` through a temporary file in the same folder and a rename, so that a
 // failure never leaves partial output. Throws InputError when the folder cannot be written.
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);

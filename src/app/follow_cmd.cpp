@@ -45,12 +45,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string num(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 // --- checking the arguments ---------------------------------------------------------------------

@@ -48,12 +48,6 @@ std::int64_t steadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
 }
 
-std::string num(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 // --- arguments -------------------------------------------------------------------------------------
 struct Checked {
   int width = 1280, height = 720;
@@ -391,6 +385,20 @@ void cameraInput(App& app) {
   if (io.MouseWheel != 0.0f) app.camera.zoom(io.MouseWheel);
 }
 
+// The frame drawn so far (the read buffer), rows top-down, opaque.
+render::Image readFrame(int w, int h) {
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+  render::Image img{w, h, std::vector<std::uint8_t>(px.size())};
+  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  for (int y = 0; y < h; ++y) {
+    std::copy_n(px.data() + static_cast<std::size_t>(h - 1 - y) * row, row, img.rgba.data() + y * row);
+  }
+  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+  return img;
+}
+
 // Where the window opens but OpenGL 3.3 does not (an old driver, a remote desktop): a plain
 // window with whatever OpenGL there is, drawn by ImGui's OpenGL 2 backend, says so, and offers
 // what still works. False when not even that window opens.
@@ -439,14 +447,7 @@ bool showNoGl33(const WindowArgs& a, const Checked& c, const std::string& why) {
     ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (c.screenshot && elapsed >= 0.3 && !saved) {
-      render::Image img{fbw, fbh, std::vector<std::uint8_t>(static_cast<std::size_t>(fbw) * fbh * 4)};
-      std::vector<std::uint8_t> px(img.rgba.size());
-      glPixelStorei(GL_PACK_ALIGNMENT, 1);
-      glReadPixels(0, 0, fbw, fbh, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
-      const std::size_t row = static_cast<std::size_t>(fbw) * 4;
-      for (int y = 0; y < fbh; ++y) std::copy_n(px.data() + static_cast<std::size_t>(fbh - 1 - y) * row, row, img.rgba.data() + y * row);
-      for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-      (void)render::writePng(*c.screenshot, img);
+      (void)render::writePng(*c.screenshot, readFrame(fbw, fbh));
       saved = true;
       glfwSetWindowShouldClose(window, GLFW_TRUE);
     }
@@ -658,17 +659,8 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
     apply(app, actions, nowNs, window);
 
     if (stepped && static_cast<double>(nowNs - t0) * 1e-9 >= a.atSec - 1e-9) {
-      std::vector<std::uint8_t> px(static_cast<std::size_t>(fbw) * fbh * 4);
       glReadBuffer(GL_BACK);
-      glPixelStorei(GL_PACK_ALIGNMENT, 1);
-      glReadPixels(0, 0, fbw, fbh, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
-      render::Image img{fbw, fbh, std::vector<std::uint8_t>(px.size())};
-      const std::size_t row = static_cast<std::size_t>(fbw) * 4;
-      for (int y = 0; y < fbh; ++y) {
-        std::copy_n(px.data() + static_cast<std::size_t>(fbh - 1 - y) * row, row, img.rgba.data() + y * row);
-      }
-      for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-      if (std::string e = render::writePng(*c.screenshot, img); !e.empty()) {
+      if (std::string e = render::writePng(*c.screenshot, readFrame(fbw, fbh)); !e.empty()) {
         std::cerr << "kenban: --screenshot: " << e << "\n";
         exitCode = kExitInternal;
       } else {
