@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   hooks.finishEachFrame = what == "frames";
   if (what == "frames") {
     // 300 and more notes ahead, all of them in the bar field the camera frames (480 mm).
-    hooks.barHorizonSec = 28.0f;
+    hooks.barHorizonSec = 30.0f;
     hooks.barMmPerSec = 480.0f / hooks.barHorizonSec;
   }
   hooks.onFrame = [&](const kenban::app::FrameReport& r) {
