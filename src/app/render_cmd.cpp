@@ -179,6 +179,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& a) {
   sub->add_option("--camera", a.camera, "player (default), top or side");
   sub->add_option("--mode", a.mode, "How the session follows the replay: follow (default), play-along or wait");
   sub->add_option("--hand", a.hand, "Hand model: a preset or a file; default adult-medium");
+  sub->add_option("--keyboard", a.keyboard, "Keyboard: a preset (88, 76, 61) or a file; default 88");
   sub->add_flag("--quiet", a.quiet, "No progress lines");
   return sub;
 }
@@ -186,7 +187,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& a) {
 int runRender(const RenderArgs& a) {
   const Checked c = check(a);
   const HandModel hand = loadHand(a.hand);
-  const Keyboard keyboard = loadKeyboard("");
+  const Keyboard keyboard = loadKeyboard(a.keyboard);
   TempFiles temps;
 
   // The sound first: a failure there writes nothing.

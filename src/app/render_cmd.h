@@ -24,6 +24,7 @@ struct RenderArgs {
   std::string camera = "player";  // player, top, side
   std::string mode = "follow";    // follow, play-along, wait
   std::string hand;               // a preset or a file
+  std::string keyboard;           // 88 (default), 76, 61 or a file
   bool quiet = false;
 };
 

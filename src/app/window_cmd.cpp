@@ -474,6 +474,7 @@ void addWindowOptions(CLI::App& app, WindowArgs& a) {
   app.add_option("--size", a.size, "The window's size in pixels, WIDTHxHEIGHT; default 1280x720");
   app.add_option("--camera", a.camera, "The window: the view, player (default), top or side");
   app.add_option("--hand", a.hand, "The window: hand model, a preset or a file; default adult-medium");
+  app.add_option("--keyboard", a.keyboard, "The window: the keyboard, a preset (88, 76, 61) or a file; default 88");
   app.add_option("--input", a.input, "The window: MIDI input port (number, name or part); default the last used");
   app.add_option("--api", a.api, "The window: MIDI system: default (ALSA, else JACK), alsa or jack");
   app.add_option("--sound", a.sound, "The window: a MIDI output for the metronome and the other hand's part");
@@ -487,8 +488,14 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
   app.checked = check(a);
   const Checked& c = app.checked;
   const bool stepped = c.screenshot.has_value();
-  app.config.keyboard = loadKeyboard("");
+  app.config.keyboard = loadKeyboard(a.keyboard);
   app.config.hand = loadHand(a.hand);
+  if (!a.hand.empty()) {
+    const auto& presets = handPresets();
+    const auto it = std::find(presets.begin(), presets.end(), a.hand);
+    if (it != presets.end()) app.handPreset = static_cast<int>(it - presets.begin());
+    else app.customHand = a.hand;
+  }
   app.config.api = c.api;
   app.config.input = a.input;
   app.config.sound = a.sound;

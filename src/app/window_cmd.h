@@ -26,6 +26,7 @@ struct WindowArgs {
   std::string size = "1280x720";
   std::string camera = "player";  // player, top, side
   std::string hand;         // a preset or a file
+  std::string keyboard;     // 88 (default), 76, 61 or a file
   std::string input;        // MIDI input: number, name or part of a name; default the last used
   std::string api = "default";
   std::string sound;        // a MIDI output for the metronome and the other hand's part
