@@ -347,7 +347,7 @@ glm::vec4 rgba(glm::vec3 c, float a = 1.0f) { return {c, a}; }
 struct SceneRenderer::Gpu {
   GLuint boxProgram = 0, capsuleProgram = 0;
   Mesh box, capsule;
-  std::vector<BoxInstance> keys, bars;
+  std::vector<BoxInstance> keys, bars, late;
   std::vector<CapsuleInstance> solid, translucent;
 
   ~Gpu() {
@@ -394,6 +394,50 @@ void addBox(std::vector<BoxInstance>& out, glm::vec3 lo, glm::vec3 hi, glm::vec4
 // The keys (two boxes per white key: the full-width front and the narrow back), and around them
 // the key bed, the cheeks at either end (low, so that a view from the end still sees the first key), the felt strip and the rail behind, and the floor of the
 // bar field with a faint line at each C.
+const KeyState* keyStateOf(const Scene& scene, int pitch) {
+  const int i = pitch - scene.lowestPitch;
+  return i >= 0 && i < static_cast<int>(scene.keys.size()) ? &scene.keys[static_cast<std::size_t>(i)] : nullptr;
+}
+
+// The colour a key is drawn in.
+glm::vec3 keyColour(const KeyGeometry& k, const KeyState* s) {
+  glm::vec3 c = k.black ? colours::kBlackKey : colours::kWhiteKey;
+  if (!s) return c;
+  if (!s->playerDown && s->planDownMm > 0.0f) c = glm::mix(c, k.black ? colours::kPlanTint * 0.45f : colours::kPlanTint, 0.6f);
+  if (s->light != KeyLight::None && s->lightAlpha > 0.0f)
+    c = glm::mix(c, colours::light(s->light) * (k.black ? 0.85f : 1.0f), std::clamp(s->lightAlpha, 0.0f, 1.0f));
+  return c;
+}
+
+// One key's boxes (a black key's one; a white key's wide front and narrow back), as deep as
+// `placed` has it pressed, in the colour of `coloured`.
+void keyBoxes(const Keyboard& kb, int pitch, const KeyState* placed, const KeyState* coloured,
+              std::vector<BoxInstance>& out) {
+  const KeyboardConfig& cfg = kb.config();
+  const KeyGeometry& k = kb.key(pitch);
+  float down = 0.0f;
+  if (placed) {
+    if (placed->playerDown) down = static_cast<float>(k.travelMm);
+    else if (placed->planDownMm > 0.0f) down = std::min(placed->planDownMm, static_cast<float>(k.travelMm));
+  }
+  const glm::vec4 col = rgba(keyColour(k, coloured));
+  const auto lat = static_cast<float>(k.lateralMm);
+  if (k.black) {
+    const float hw = static_cast<float>(k.widthMm) / 2;
+    addBox(out, {lat - hw, static_cast<float>(cfg.blackFrontMm), kBlackBottomMm - down},
+           {lat + hw, kKeyLengthMm, static_cast<float>(k.topZMm) - down}, col);
+  } else {
+    const float hw = static_cast<float>(k.widthMm) / 2 - kWhiteGapMm / 2;
+    const auto wide = static_cast<float>(k.wideDepthBackMm);
+    addBox(out, {lat - hw, 0, kKeyBottomMm - down}, {lat + hw, wide, -down}, col);
+    // The narrow part is the strikable range widened by the side clearance, less the gap.
+    const float side = static_cast<float>(cfg.sideClearanceMm) - kWhiteGapMm / 2;
+    const float nl = std::max(static_cast<float>(k.narrowLeftMm) - side, lat - hw);
+    const float nr = std::min(static_cast<float>(k.narrowRightMm) + side, lat + hw);
+    addBox(out, {nl, wide, kKeyBottomMm - down}, {nr, kKeyLengthMm - 0.5f, -down}, col);
+  }
+}
+
 void keyInstances(const Keyboard& kb, const Scene& scene, float barFieldMm, std::vector<BoxInstance>& out) {
   out.clear();
   const KeyboardConfig& cfg = kb.config();
@@ -414,37 +458,8 @@ void keyInstances(const Keyboard& kb, const Scene& scene, float barFieldMm, std:
            rgba({0.16f, 0.17f, 0.2f}));
   }
   for (int p = kb.lowest(); p <= kb.highest(); ++p) {
-    const KeyGeometry& k = kb.key(p);
-    const int i = p - scene.lowestPitch;
-    const KeyState* s = (i >= 0 && i < static_cast<int>(scene.keys.size())) ? &scene.keys[static_cast<std::size_t>(i)] : nullptr;
-    glm::vec3 c = k.black ? colours::kBlackKey : colours::kWhiteKey;
-    float down = 0.0f;
-    if (s) {
-      if (s->playerDown) {
-        down = static_cast<float>(k.travelMm);
-      } else if (s->planDownMm > 0.0f) {
-        down = std::min(s->planDownMm, static_cast<float>(k.travelMm));
-        c = glm::mix(c, k.black ? colours::kPlanTint * 0.45f : colours::kPlanTint, 0.6f);
-      }
-      if (s->light != KeyLight::None && s->lightAlpha > 0.0f)
-        c = glm::mix(c, colours::light(s->light) * (k.black ? 0.85f : 1.0f), std::clamp(s->lightAlpha, 0.0f, 1.0f));
-    }
-    const glm::vec4 col = rgba(c);
-    const auto lat = static_cast<float>(k.lateralMm);
-    if (k.black) {
-      const float hw = static_cast<float>(k.widthMm) / 2;
-      addBox(out, {lat - hw, static_cast<float>(cfg.blackFrontMm), kBlackBottomMm - down},
-             {lat + hw, kKeyLengthMm, static_cast<float>(k.topZMm) - down}, col);
-    } else {
-      const float hw = static_cast<float>(k.widthMm) / 2 - kWhiteGapMm / 2;
-      const auto wide = static_cast<float>(k.wideDepthBackMm);
-      addBox(out, {lat - hw, 0, kKeyBottomMm - down}, {lat + hw, wide, -down}, col);
-      // The narrow part is the strikable range widened by the side clearance, less the gap.
-      const float side = static_cast<float>(cfg.sideClearanceMm) - kWhiteGapMm / 2;
-      const float nl = std::max(static_cast<float>(k.narrowLeftMm) - side, lat - hw);
-      const float nr = std::min(static_cast<float>(k.narrowRightMm) + side, lat + hw);
-      addBox(out, {nl, wide, kKeyBottomMm - down}, {nr, kKeyLengthMm - 0.5f, -down}, col);
-    }
+    const KeyState* s = keyStateOf(scene, p);
+    keyBoxes(kb, p, s, s, out);
   }
 }
 
@@ -580,6 +595,55 @@ void SceneRenderer::draw(const Scene& scene, const Camera& camera, int fbWidthPx
   glDisable(GL_CULL_FACE);
   glBindVertexArray(0);
   glUseProgram(0);
+}
+
+// --- late keys ------------------------------------------------------------------------------
+
+int SceneRenderer::drawKeyColours(const Scene& drawn, const Scene& now, const Camera& camera, int fbWidthPx,
+                                  int fbHeightPx, int xPx, int yPx, int clipBottomPx) {
+  Gpu& g = *gpu_;
+  g.late.clear();
+  int keys = 0;
+  for (int p = keyboard_.lowest(); p <= keyboard_.highest(); ++p) {
+    const KeyState* was = keyStateOf(drawn, p);
+    const KeyState* is = keyStateOf(now, p);
+    const KeyGeometry& k = keyboard_.key(p);
+    if (keyColour(k, was) == keyColour(k, is)) continue;
+    keyBoxes(keyboard_, p, was, is, g.late);
+    ++keys;
+  }
+  if (g.late.empty()) return 0;
+  const float aspect = fbHeightPx > 0 ? static_cast<float>(fbWidthPx) / static_cast<float>(fbHeightPx) : 1.0f;
+  const glm::mat4 viewProj = camera.projection(aspect) * camera.view(aspect);
+  const glm::vec3 eye = camera.eye(aspect);
+  glViewport(xPx, yPx, fbWidthPx, fbHeightPx);
+  glEnable(GL_SCISSOR_TEST);  // over the scene's area only, never over the panels beside it
+  const int bottom = std::clamp(clipBottomPx, yPx, yPx + fbHeightPx);
+  glScissor(xPx, bottom, fbWidthPx, yPx + fbHeightPx - bottom);
+  glEnable(GL_DEPTH_TEST);
+  // The same boxes as drawn give the same depths: LEQUAL lets them repaint themselves, and keeps
+  // whatever was drawn in front of them (the hands) in front.
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_BLEND);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+  glUseProgram(g.boxProgram);
+  glUniformMatrix4fv(glGetUniformLocation(g.boxProgram, "uViewProj"), 1, GL_FALSE, glm::value_ptr(viewProj));
+  glUniform3fv(glGetUniformLocation(g.boxProgram, "uEye"), 1, glm::value_ptr(eye));
+  glUniform1f(glGetUniformLocation(g.boxProgram, "uGloss"), 0.22f);
+  g.box.upload(g.late);
+  glBindVertexArray(g.box.vao);
+  glDrawElementsInstanced(GL_TRIANGLES, g.box.indexCount, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(g.late.size()));
+  ++drawCalls_;
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_SCISSOR_TEST);
+  return keys;
 }
 
 // --- labels ---------------------------------------------------------------------------------

@@ -45,6 +45,14 @@ class SceneRenderer {
   // xPx, yPx, as glViewport takes it) and draws the scene in it.
   void draw(const Scene& scene, const Camera& camera, int fbWidthPx, int fbHeightPx, int xPx = 0, int yPx = 0);
   int lastDrawCalls() const { return drawCalls_; }
+  // Late latching: over the frame drawn from `drawn` (same camera and viewport, its depth buffer
+  // still there), repaints the keys whose colour differs in `now`, each where it was drawn, in its
+  // new colour; the hands drawn in front stay in front. One draw call; returns the keys repainted.
+  // A note that came in after the frame was drawn is then lit in it, a moment before the swap.
+  // Nothing is repainted below clipBottomPx (framebuffer rows from the bottom), where the caller
+  // has drawn something over the scene.
+  int drawKeyColours(const Scene& drawn, const Scene& now, const Camera& camera, int fbWidthPx, int fbHeightPx,
+                     int xPx = 0, int yPx = 0, int clipBottomPx = 0);
 
   // The text to draw over the frame, in pixels: fingertip numbers on each visible hand and each
   // bar's finger at its near end (when scene.fingerNumbers), then scene.labels. Points behind the

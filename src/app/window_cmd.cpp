@@ -20,6 +20,7 @@
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // the error banner's place (ImGui::FindWindowByName)
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl2.h>
 #include <backends/imgui_impl_opengl3.h>
@@ -564,6 +565,9 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
   long frame = 0;
   std::int64_t lastEndNs = t0, nextDeadlineNs = t0;
   double workEmaSec = 0.004, swapEmaSec = 0.0;
+  bool latchedLast = false;
+  // The late drain's lead on the frame's end: the repaint of the keys and the swap fit in it.
+  constexpr std::int64_t kLateMarginNs = 1'500'000;
   struct Pending {
     int pitch;
     std::int64_t stampNs;
@@ -572,7 +576,8 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
   int exitCode = kExitOk;
   while (!glfwWindowShouldClose(window)) {
     // Pace to the frame interval where the swap does not (late: the input is drained after).
-    if (!stepped && swapEmaSec < 0.002) {
+    // A frame that latched its keys late has waited already, before its late drain.
+    if (!stepped && swapEmaSec < 0.002 && !latchedLast) {
       const std::int64_t wakeNs = nextDeadlineNs - static_cast<std::int64_t>((workEmaSec + 0.001) * 1e9);
       const std::int64_t sleepNs = wakeNs - steadyNs();
       if (sleepNs > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(sleepNs));
@@ -662,6 +667,48 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
     ImGui_ImplOpenGL3_RenderDrawData(dd);
     int imguiCalls = 0;
     for (int i = 0; i < dd->CmdListsCount; ++i) imguiCalls += dd->CmdLists[i]->CmdBuffer.Size;
+    // Late latching: once the frame is drawn, the input is drained again, and the keys that notes
+    // played meanwhile light are repainted before the swap, so that a note waits for the next
+    // frame only when it comes during this one's last moment. Not on the stepped clock (nothing
+    // comes late there), nor under the help, the file list or an error banner, which may lie over
+    // the keys.
+    std::int64_t waitedNs = 0;  // the late drain's wait for the frame to be due (not work)
+    const bool late = !stepped && app.renderer && aw > 16 && ah > 16 && !app.ui.help && !app.ui.fileDialog;
+    latchedLast = late;
+    if (late) {
+      // The error banner lies over the bottom of the scene: nothing is repainted below its top.
+      int clipBottom = 0;
+      if (const ImGuiWindow* banner = ImGui::FindWindowByName("##errors"); banner && banner->Active) {
+        clipBottom = fbh - static_cast<int>(std::floor(banner->Pos.y * sy));
+      }
+      glFinish();
+      // Where the swap does not pace the frames, the late drain waits until just before the
+      // frame is due, so that the drains come one frame interval apart.
+      if (swapEmaSec < 0.002) {
+        const std::int64_t wakeNs = nextDeadlineNs - kLateMarginNs;
+        const std::int64_t sleepNs = wakeNs - steadyNs();
+        if (sleepNs > 0) {
+          const std::int64_t before = steadyNs();
+          std::this_thread::sleep_for(std::chrono::nanoseconds(sleepNs));
+          waitedNs = steadyNs() - before;
+        }
+      }
+      const FrameEvents lateEv = comp.frame(steadyNs());
+      for (const KeyEvent& k : lateEv.keys) {
+        app.model->playerKey(k.pitch, k.down, k.perfSec);
+        if (hooks.onFrame && k.down) unseen.push_back({k.pitch, k.stampNs});
+      }
+      for (const session::NoteReport& r : lateEv.reports) app.model->report(r);
+      if (!lateEv.keys.empty() || !lateEv.reports.empty()) {
+        render::Scene fresh;
+        if (const session::Session* s = comp.session()) fresh = app.model->build(snap, *s, app.sceneOptions);
+        else fresh = app.model->build(snap, Piece{}, {}, app.sceneOptions, follow::HandsToPlay::Both, true);
+        if (app.renderer->drawKeyColours(scene, fresh, app.camera, aw, ah, ax, fbh - ayTop - ah, clipBottom) > 0) {
+          ++sceneCalls;
+        }
+        scene.keys = std::move(fresh.keys);
+      }
+    }
     // Carried out after the frame is drawn, so that what the user clicked is what they saw.
     apply(app, actions, nowNs, window);
 
@@ -680,10 +727,10 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
     context->swapBuffers();
     const std::int64_t endNs = steadyNs();
     swapEmaSec = 0.9 * swapEmaSec + 0.1 * (static_cast<double>(endNs - drawnNs) * 1e-9);
-    workEmaSec = 0.9 * workEmaSec + 0.1 * (static_cast<double>(drawnNs - frameStartNs) * 1e-9);
+    workEmaSec = 0.9 * workEmaSec + 0.1 * (static_cast<double>(drawnNs - frameStartNs - waitedNs) * 1e-9);
     if (hooks.onFrame) {
       FrameReport r;
-      r.workMs = static_cast<double>(drawnNs - frameStartNs) * 1e-6;
+      r.workMs = static_cast<double>(drawnNs - frameStartNs - waitedNs) * 1e-6;
       r.intervalMs = static_cast<double>(endNs - lastEndNs) * 1e-6;
       r.drawCalls = sceneCalls + imguiCalls;
       r.bars = static_cast<int>(scene.bars.size());

@@ -36,7 +36,8 @@ struct WindowArgs {
 
 // What a measurement run learns from each frame (tools/window_figures.cpp).
 struct FrameReport {
-  double workMs = 0.0;        // from the frame's start to the end of its drawing (glFinish)
+  double workMs = 0.0;        // from the frame's start to the end of its drawing (glFinish), less
+                              // the wait for the frame to be due before its late drain
   double intervalMs = 0.0;    // since the previous frame's end
   int drawCalls = 0;
   int bars = 0;               // note bars in the scene
