@@ -74,7 +74,7 @@ std::string OffscreenRenderer::resize(int widthPx, int heightPx) {
   return framebuffer_->resize(widthPx, heightPx);
 }
 
-Image OffscreenRenderer::render(const Scene& scene, const Camera& camera) {
+Image OffscreenRenderer::render(const Scene& scene, const Camera& camera, const Scene* lateKeys) {
   context_->makeCurrent();
   const int w = framebuffer_->width(), h = framebuffer_->height();
   framebuffer_->bind();
@@ -94,6 +94,10 @@ Image OffscreenRenderer::render(const Scene& scene, const Camera& camera) {
   ImDrawData* data = ImGui::GetDrawData();
   ImGui_ImplOpenGL3_RenderDrawData(data);
   for (int i = 0; data && i < data->CmdListsCount; ++i) drawCalls_ += data->CmdLists[i]->CmdBuffer.Size;
+  if (lateKeys) {
+    framebuffer_->bind();
+    if (scene_->drawKeyColours(scene, *lateKeys, camera, w, h) > 0) ++drawCalls_;
+  }
   return framebuffer_->read();
 }
 

@@ -26,7 +26,9 @@ class OffscreenRenderer {
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
   // Draws the scene and its labels and reads the frame back (rows top-down).
-  Image render(const Scene& scene, const Camera& camera);
+  // With `lateKeys`, the keys are then latched late as the window does (SceneRenderer::
+  // drawKeyColours): those whose colour differs there are repainted over the frame.
+  Image render(const Scene& scene, const Camera& camera, const Scene* lateKeys = nullptr);
   // Empty = resized, else the error.
   std::string resize(int widthPx, int heightPx);
   int width() const { return framebuffer_->width(); }

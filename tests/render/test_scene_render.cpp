@@ -146,6 +146,40 @@ TEST(SceneRenderKeys, APlayedKeyIsLitInItsFrame) {
   EXPECT_TRUE(isLight(frontPixel(plain, 64)));
 }
 
+// Late latching: a frame drawn with no key lit, then the key a note lit meanwhile repainted over
+// it, shows that key lit and nothing else changed; where a hand lies over the key, the hand stays.
+TEST(SceneRenderKeys, AKeyLatchedLateIsLitAndTheHandOverItStays) {
+  const Keyboard kb;
+  KENBAN_REQUIRE_RENDERER(r, kb, kW, kH);
+  const Camera cam = Camera::forKeyboard(kb, 480.0f, CameraPreset::Top);
+  const PlayedLine rh = playLine(kb, {60, 62, 64, 65, 67}, {1, 2, 3, 4, 5}, Hand::Right);
+  Scene drawn = emptyScene(kb);
+  drawn.fingerNumbers = false;
+  drawn.hands[1][0] = handAt(rh.motion, Hand::Right, rh.piece.notes[2].onsetSec);
+  Scene now = drawn;
+  keyOf(now, 48).light = KeyLight::Correct;  // far from the hand
+  keyOf(now, 48).lightAlpha = 1.0f;
+  keyOf(now, 64).light = KeyLight::Correct;  // under the middle finger, which presses it
+  keyOf(now, 64).lightAlpha = 1.0f;
+  const Image before = r->render(drawn, cam);
+  const Image latched = r->render(drawn, cam, &now);
+  const Image direct = r->render(now, cam);
+  const auto frontPixel = [&](const Image& img, int pitch) {
+    const glm::vec3 p = cam.project({static_cast<float>(kb.key(pitch).lateralMm), 25.0f, -10.0f}, kW, kH);
+    return pixel(img, p.x, p.y);
+  };
+  EXPECT_FALSE(isGreen(frontPixel(before, 48)));
+  EXPECT_TRUE(isGreen(frontPixel(latched, 48))) << str(frontPixel(latched, 48));
+  // The pressing finger's pad is over key 64: there the hand is drawn, lit key or not.
+  const glm::dvec3 pad = drawn.hands[1][0].geometry.fingers[2].padMm;
+  const glm::vec3 at = cam.project(glm::vec3(pad), kW, kH);
+  EXPECT_TRUE(isSkin(pixel(latched, at.x, at.y))) << str(pixel(latched, at.x, at.y));
+  // Apart from the two keys, the late picture is the frame as drawn; and the keys look as a frame
+  // drawn lit from the start shows them.
+  EXPECT_LT(differingShare(latched, direct, 24), 0.002);
+  EXPECT_GT(differingShare(latched, before, 24), 0.001);
+}
+
 // --- hands ------------------------------------------------------------------------------------
 
 // At each note's onset, the pressing finger's pad is drawn in skin over the key the motion plays.
