@@ -94,7 +94,7 @@ std::string canonical(const std::string& p) {
 // --- options ------------------------------------------------------------------------------------
 CLI::App* addStatsCommand(CLI::App& app, StatsArgs& a) {
   CLI::App* sub = app.add_subcommand(
-      "stats", "List the takes recorded by `kenban follow` (date, piece, mode, notes, accuracy), or the "
+      "stats", "List the takes recorded (by the window or `kenban follow`) (date, piece, mode, notes, accuracy), or the "
                "progress on one piece over its takes");
   sub->add_option("--piece", a.piece, "Only the takes of this piece, with the accuracy per take in order");
   return sub;
