@@ -24,10 +24,8 @@ const char* companionStateName(CompanionState s) {
 }
 
 namespace {
-std::int64_t steadyNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+// The clock the MIDI input stamps its events with.
+std::int64_t steadyNs() { return midi::LiveInput::nowNs(); }
 // Planning costs about this much per note on a modest machine (fingering and the whole piece's
 // motion); the progress bar's estimate, never a promise.
 constexpr double kPlanSecPerNote = 0.0003;
@@ -47,6 +45,13 @@ session::SessionSettings sessionSettings(const TakeSettings& t) {
   s.follow.startScoreSec = t.startScoreSec;
   s.lookAheadSec = t.lookAheadSec;
   return s;
+}
+// The session of a take (or a preview) with these settings; free play takes no piece.
+std::unique_ptr<session::Session> newSession(const Piece* piece, const TakeSettings& t, const Keyboard& keyboard,
+                                             const HandModel& hand) {
+  std::optional<Piece> p;
+  if (piece && t.mode != follow::FollowMode::FreePlay) p = *piece;
+  return std::make_unique<session::Session>(p, sessionSettings(t), keyboard, hand);
 }
 }  // namespace
 
@@ -81,9 +86,7 @@ Companion::~Companion() {
 }
 
 std::unique_ptr<session::Session> Companion::makeSession(const TakeSettings& s) const {
-  std::optional<Piece> piece;
-  if (piece_ && s.mode != follow::FollowMode::FreePlay) piece = piece_->piece;
-  return std::make_unique<session::Session>(piece, sessionSettings(s), config_.keyboard, config_.hand);
+  return newSession(piece_ ? &piece_->piece : nullptr, s, config_.keyboard, config_.hand);
 }
 
 void Companion::openPiece(const std::optional<std::filesystem::path>& path) {
@@ -101,7 +104,7 @@ void Companion::openPiece(const std::optional<std::filesystem::path>& path) {
   loading_ = std::async(std::launch::async, [path, keyboard, hand, preview]() {
     auto plan = std::make_unique<Plan>();
     plan->piece = loadPiece(path, false);  // throws InputError: the future carries it
-    plan->preview = std::make_unique<session::Session>(plan->piece.piece, sessionSettings(preview), keyboard, hand);
+    plan->preview = newSession(&plan->piece.piece, preview, keyboard, hand);
     return plan;
   });
   piecePath_ = path;
@@ -139,12 +142,13 @@ void Companion::start(const TakeSettings& settings, std::int64_t nowNs) {
     beginTake(makeSession(settings), nowNs);
     return;
   }
+  // The worker gets its own copies: a piece opened meanwhile does not touch them.
   const Keyboard keyboard = config_.keyboard;
   const HandModel hand = config_.hand;
   std::optional<Piece> piece;
-  if (piece_ && settings.mode != follow::FollowMode::FreePlay) piece = piece_->piece;
+  if (piece_) piece = piece_->piece;
   starting_ = std::async(std::launch::async, [piece, settings, keyboard, hand]() {
-    return std::make_unique<session::Session>(piece, sessionSettings(settings), keyboard, hand);
+    return newSession(piece ? &*piece : nullptr, settings, keyboard, hand);
   });
 }
 
@@ -267,6 +271,8 @@ FrameEvents Companion::frame(std::int64_t nowNs) {
       std::unique_ptr<Plan> plan = loading_.get();
       piece_ = std::move(plan->piece);
       pieceName_ = piece_->name;
+      pieceLengthSec_ = 0.0;
+      for (const Note& n : piece_->piece.notes) pieceLengthSec_ = std::max(pieceLengthSec_, n.offsetSec);
       preview_ = std::move(plan->preview);
       state_ = CompanionState::Ready;
       messages_.push_back("opened " + pieceName_ + " (" + std::to_string(piece_->piece.notes.size()) + " notes)");

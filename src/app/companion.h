@@ -130,12 +130,13 @@ class Companion {
 
   bool hasPiece() const { return piece_.has_value(); }
   const std::string& pieceName() const { return pieceName_; }
+  double pieceLengthSec() const { return pieceLengthSec_; }  // the loaded piece's last note-off
   const std::optional<std::filesystem::path>& piecePath() const { return piecePath_; }
   // The session shown: the take's, else the loaded piece's preview (not started), else none.
   const session::Session* session() const;
   session::SessionSnapshot snapshot(std::int64_t nowNs);
   const TakeSettings& takeSettings() const { return settings_; }
-  std::optional<TakeSummary> lastTake() const { return lastTake_; }
+  const std::optional<TakeSummary>& lastTake() const { return lastTake_; }
   bool replaying() const { return replay_ != nullptr; }
 
   InputStatus inputStatus() const;
@@ -158,6 +159,7 @@ class Companion {
   CompanionState state_ = CompanionState::NoPiece;
   std::optional<LoadedPiece> piece_;
   std::string pieceName_;
+  double pieceLengthSec_ = 0.0;
   std::optional<std::filesystem::path> piecePath_;
   TakeSettings settings_;
   std::unique_ptr<session::Session> preview_, take_;

@@ -27,6 +27,7 @@
 
 #include "app/common.h"
 #include "app/companion.h"
+#include "midi_io/live_input.h"
 #include "midi_io/user_dirs.h"
 #include "render/gl/camera.h"
 #include "render/gl/gl.h"
@@ -45,9 +46,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::int64_t steadyNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
-}
+// The clock the MIDI input stamps its events with.
+std::int64_t steadyNs() { return midi::LiveInput::nowNs(); }
 
 // --- arguments -------------------------------------------------------------------------------------
 struct Checked {
@@ -173,13 +173,6 @@ struct App {
   }
 };
 
-double pieceLength(const session::Session* s) {
-  if (!s) return 0.0;
-  double end = 0.0;
-  for (const Note& n : s->piece().notes) end = std::max(end, n.offsetSec);
-  return end;
-}
-
 // --- the UI's model --------------------------------------------------------------------------------
 ui::UiModel uiModel(App& app, const session::SessionSnapshot& snap, std::int64_t nowNs, float dpi) {
   ui::UiModel m;
@@ -232,7 +225,7 @@ ui::UiModel uiModel(App& app, const session::SessionSnapshot& snap, std::int64_t
   m.live.early = snap.overall.counts.early;
   m.live.late = snap.overall.counts.late;
   m.live.extra = snap.overall.counts.extra;
-  if (std::optional<TakeSummary> t = c.lastTake(); t && !m.running) {
+  if (const std::optional<TakeSummary>& t = c.lastTake(); t && !m.running) {
     m.summary.available = true;
     if (!t->stats.bars.empty()) {
       const int first = t->stats.bars.front().bar, last = t->stats.bars.back().bar;
@@ -341,7 +334,7 @@ void apply(App& app, const ui::UiActions& a, std::int64_t nowNs, GLFWwindow* win
     app.errors.erase(app.errors.begin() + *a.dismissError);
   }
   if (a.replayTake) {
-    if (std::optional<TakeSummary> t = app.companion->lastTake(); t && !t->midi.empty()) {
+    if (const std::optional<TakeSummary> t = app.companion->lastTake(); t && !t->midi.empty()) {
       app.next.replay = t->midi.string();
       app.next.mode = t->mode == follow::FollowMode::FreePlay ? follow::FollowMode::FreePlay : follow::FollowMode::Follow;
       startTake(app, nowNs);
@@ -613,8 +606,9 @@ int runWindow(const WindowArgs& a, const WindowHooks& hooks) {
       app.messages.push_back(std::move(m));
     }
     if (app.messages.size() > 4) app.messages.erase(app.messages.begin(), app.messages.end() - 4);
-    if (const session::Session* s = comp.session()) {
-      app.pieceDurationSec = s->freePlay() ? 0.0 : pieceLength(s);
+    {
+      const session::Session* s = comp.session();
+      app.pieceDurationSec = s && !s->freePlay() ? comp.pieceLengthSec() : 0.0;
     }
 
     ImGui_ImplOpenGL3_NewFrame();
