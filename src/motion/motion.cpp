@@ -23,6 +23,7 @@
 #include <cstdlib>
 #include <cstdio>
 
+#include "motion/check.h"
 #include "music/pitch.h"
 
 namespace kenban {
@@ -175,7 +176,7 @@ std::optional<glm::dvec3> holdPoint(const HandModel& hand, Hand side, const Hand
     glm::dvec3 at;
   };
   std::vector<Cand> cands;
-  constexpr double kEdgeMm = 1.5;
+  constexpr double kEdgeMm = 3.0;
   for (double press : {cfg.pressFraction, shallowest}) {
     for (int iy = -5; iy <= 3; ++iy) {
       const double y = std::clamp(cur.y + 8.0 * iy, key.depthFrontMm + kEdgeMm, key.depthBackMm - kEdgeMm);
@@ -197,6 +198,118 @@ std::optional<glm::dvec3> holdPoint(const HandModel& hand, Hand side, const Hand
     if (reachesStrike(hand, side, p, f, c.at)) return c.at;
   }
   return std::nullopt;
+}
+
+struct OwnKey {
+  double t0, t1;
+  int pitch;
+};
+
+// The last word on the fingers that are not holding a key down (the smooth corrections of the
+// frame loop leave a few contacts where several act at once): each such finger whose pad is
+// below the top of a key it is not playing, or whose capsules touch another finger's, moves by
+// the least amount that clears it along the first of a few natural movements that does: lifting
+// at the knuckle, turning aside from the finger it touches, both. The least amount is found by
+// bisection, so it grows and shrinks continuously as the contact comes and goes.
+template <class Own>
+void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, HandPose& p,
+                      const std::array<bool, kFingers>& pinned, const std::array<float, kFingers>& freedom,
+                      const Own& own) {
+  constexpr double kGapMm = 0.3, kAboveMm = 0.3;
+  // The first trouble of finger f in geometry g: -1 none, 5 its pad is low over a key, else the
+  // finger it touches.
+  auto trouble = [&](const HandGeometry& g, int f) {
+    const glm::dvec3& pad = g.fingers[f].padMm;
+    const int k = keyUnder(kb, pad.x, pad.y);
+    if (k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k)) return kFingers;
+    for (int o = 0; o < kFingers; ++o) {
+      if (o != f && capsuleGap(g.fingers[f], g.fingers[o], kGapMm) < kGapMm) return o;
+    }
+    return -1;
+  };
+  // Most frames have no trouble at all: each pair is measured once to tell.
+  auto allClear = [&](const HandGeometry& g) {
+    const double highest = kb.config().blackHeightMm + kAboveMm;
+    for (int f = 0; f < kFingers; ++f) {
+      if (pinned[f]) continue;
+      const glm::dvec3& pad = g.fingers[f].padMm;
+      if (pad.z >= highest) continue;
+      const int k = keyUnder(kb, pad.x, pad.y);
+      if (k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k)) return false;
+    }
+    for (int a = 0; a < kFingers; ++a) {
+      for (int b = a + 1; b < kFingers; ++b) {
+        if (pinned[a] && pinned[b]) continue;
+        if (capsuleGap(g.fingers[a], g.fingers[b], kGapMm) < kGapMm) return false;
+      }
+    }
+    return true;
+  };
+  // Spread is positive away from the middle finger (the middle: toward the thumb).
+  auto towardThumb = [](int f) { return f <= 2 ? 1.0 : -1.0; };
+  // The freest fingers make way first (a finger about to press its key keeps its course while
+  // a following neighbour can move); the thumb passes under, so others make way for it.
+  std::array<int, kFingers> order{1, 2, 3, 4, 0};
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return freedom[a] > freedom[b]; });
+  bool yield = true;
+  HandGeometry g = forwardKinematics(hand, side, p);
+  if (allClear(g)) return;
+  for (int round = 0; round < 8; ++round) {
+    bool moved = false, left = false;
+    for (int f : order) {
+      if (pinned[f]) continue;
+      const int o = trouble(g, f);
+      if (o < 0) continue;
+      left = true;
+      if (yield && o < kFingers && !pinned[o] && freedom[o] > freedom[f] + 1e-6f) continue;
+      // Movements (joint changes at full length), in the order tried.
+      std::array<std::array<double, kJoints>, 4> moves{};
+      int count = 0;
+      const double away = o == kFingers ? 0.0 : (o < f ? -towardThumb(f) : towardThumb(f));
+      auto add = [&](double spread, double knuckle, double middle) {
+        moves[count++] = {spread, knuckle, middle, 0.0};
+      };
+      if (o == kFingers) {
+        add(0.0, -45.0, 0.0);
+        add(0.0, -45.0, -40.0);
+      } else if (o == 0 || f == 0) {
+        add(0.0, -45.0, 0.0);
+        add(away * 30.0, 0.0, 0.0);
+        add(away * 30.0, -45.0, 0.0);
+      } else {
+        add(away * 30.0, 0.0, 0.0);
+        add(0.0, -45.0, 0.0);
+        add(away * 30.0, -45.0, 0.0);
+      }
+      const std::array<double, kJoints> base = p.jointDeg[f];
+      auto apply = [&](HandPose& q, const std::array<double, kJoints>& mv, double u) {
+        for (int j = 0; j < kJoints; ++j) {
+          const JointRange& r = hand.jointLimits[f][j];
+          q.jointDeg[f][j] = std::clamp(base[j] + u * mv[j], r.minDeg, r.maxDeg);
+        }
+      };
+      for (int m = 0; m < count; ++m) {
+        HandPose q = p;
+        apply(q, moves[m], 1.0);
+        if (trouble(forwardKinematics(hand, side, q), f) >= 0) continue;
+        double lo = 0.0, hi = 1.0;
+        for (int it = 0; it < 10; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          apply(q, moves[m], mid);
+          (trouble(forwardKinematics(hand, side, q), f) >= 0 ? lo : hi) = mid;
+        }
+        apply(p, moves[m], hi);
+        g = forwardKinematics(hand, side, p);
+        moved = true;
+        break;
+      }
+    }
+    if (!left) break;
+    if (!moved) {
+      if (!yield) break;
+      yield = false;  // the freer finger could not make way: this one moves after all
+    }
+  }
 }
 
 // --- the hand -----------------------------------------------------------------------------------
@@ -302,9 +415,36 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   std::sort(w.thumbSpans.begin(), w.thumbSpans.end());
 
   // Front-back, strike points, then lateral, then height.
-  const std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, cfg.depth, padForward);
+  std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, cfg.depth, padForward);
   w.y = ContainedSpline(earlyRelease(depthRanges, cfg));
   std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward);
+  // While a chord is held its pads stay where they struck, so the wrist keeps near where it
+  // stood then (within holdSlackMm of each pad's reach), not anywhere the keys' depth allows: a
+  // finger stretched to a black key's front loses it if the wrist drifts back a few millimetres.
+  if (cfg.holdSlackMm > 0.0) {
+    std::vector<IntervalConstraint> tight;
+    tight.reserve(depthRanges.size());
+    std::size_t ci = 0;
+    for (IntervalConstraint c : depthRanges) {
+      if (c.t1 > c.t0) {
+        while (ci + 1 < chords.size() && chords[ci].onsetSec < c.t0 - 1e-9) ++ci;
+        double lo = c.lo, hi = c.hi;
+        if (ci < chords.size() && std::abs(chords[ci].onsetSec - c.t0) < 1e-9) {
+          for (int i : chords[ci].notes) {
+            if (fing[i] == 0) continue;
+            const double at = sp[i].yMm - padForward[fing[i] - 1];
+            lo = std::max(lo, at - cfg.holdSlackMm);
+            hi = std::min(hi, at + cfg.holdSlackMm);
+          }
+        }
+        if (lo <= hi) c.lo = lo, c.hi = hi;
+      }
+      tight.push_back(c);
+    }
+    depthRanges = std::move(tight);
+    w.y = ContainedSpline(earlyRelease(depthRanges, cfg));
+    sp = strikePoints(piece, fing, side, kb, w.y, padForward);
+  }
   std::vector<double> strikeX(piece.notes.size(), 0.0);
   for (int i : notes) strikeX[i] = sp[i].xMm;
   std::vector<IntervalConstraint> lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
@@ -511,6 +651,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   std::array<std::vector<int>, kFingers> byFinger;
   for (int i : notes) byFinger[fing[i] - 1].push_back(i);
   std::array<std::vector<Stroke>, kFingers> strokes;
+  std::array<std::vector<OwnKey>, kFingers> ownKeys;  // the keys each finger's strokes are for
   // Times in seconds, not frames: the motion is the same curve at every frame rate.
   const double minPress = cfg.minPressSec;
   for (int f = 0; f < kFingers; ++f) {
@@ -667,6 +808,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (off > s.keys.back().t + 1e-9 && off < lift - 1e-9) push(solve(off, letGo, err), false);
       if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, over(lastHeld), err), false);
       s.down.push_back({std::min(touchOn, on), off});
+      ownKeys[f].push_back({start, end, n.pitch});
       chained = chainNext;
       if (!chained) {
         Keyframe k1;
@@ -713,6 +855,22 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   const std::size_t nf = out.frameTimes.size();
   hm.frames.assign(nf, {});
   std::array<std::size_t, kFingers> cursor{};
+  // Per frame: the corrections clearFreeFingers asks for (joint changes of the free fingers),
+  // how free each finger is, and which are holding a key down (see the pass after the loop).
+  using Corr = std::array<std::array<float, kJoints>, kFingers>;
+  std::vector<std::pair<std::size_t, Corr>> corrs;  // the frames that ask for one, in order
+  std::vector<std::array<float, kFingers>> freeAt(nf);
+  std::vector<std::array<bool, kFingers>> pinnedAt(nf);
+  // Whether finger f's strokes are for key `key` at time t (windows sorted by start; few overlap).
+  auto ownAt = [&](int f, int key, double t) {
+    const std::vector<OwnKey>& v = ownKeys[f];
+    auto it = std::upper_bound(v.begin(), v.end(), t, [](double x, const OwnKey& o) { return x < o.t0; });
+    for (int k = 0; k < 16 && it != v.begin(); ++k) {
+      --it;
+      if (it->pitch == key && it->t1 >= t) return true;
+    }
+    return false;
+  };
   for (std::size_t fi = 0; fi < nf; ++fi) {
     const double t = out.frameTimes[fi];
     HandPose p = poseAt(w, t, hand);
@@ -835,10 +993,109 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         p.jointDeg[f][q] = softClamp(p.jointDeg[f][q], r.minDeg, r.maxDeg);
       }
     }
+    {
+      std::array<bool, kFingers> pinned{};
+      for (int f = 0; f < kFingers; ++f) {
+        const std::vector<Stroke>& st = strokes[f];
+        const std::size_t c = cursor[f];
+        if (c == st.size() || st[c].keys.front().t > t) continue;
+        for (const auto& [d0, d1] : st[c].down) pinned[f] = pinned[f] || (t >= d0 && t <= d1);
+      }
+      auto own = [&](int f, int key) { return ownAt(f, key, t); };
+      for (int f = 0; f < kFingers; ++f) freeAt[fi][f] = static_cast<float>(freedom[f]);
+      HandPose q = p;
+      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own);
+      Corr c{};
+      bool any = false;
+      for (int f = 0; f < kFingers; ++f) {
+        for (int j = 0; j < kJoints; ++j) {
+          c[f][j] = static_cast<float>(q.jointDeg[f][j] - p.jointDeg[f][j]);
+          any = any || c[f][j] != 0.0f;
+        }
+      }
+      if (any) corrs.push_back({fi, c});
+      pinnedAt[fi] = pinned;
+    }
     hm.frames[fi] = p.toParams();
   }
+  // The corrections, eased in time: each joint's correction is widened to its largest over
+  // +-clearEaseSec (keeping its sign), then averaged over the same span, so that it is at least
+  // what every frame asked for, begins before the contact and ends after it, and is C1 in time.
+  // It fades out as the finger's key goes down. Corrections can make new contacts (a finger
+  // turned aside meets the next one), so the frames they changed are looked at again, twice.
+  // Contacts left after that are those of fingers that press or release their keys against each
+  // other: clearing them at once would put a jump in the motion, and the check reports them.
+  if (corrs.empty()) return;
+  const long rad = std::max(1L, static_cast<long>(std::ceil(cfg.clearEaseSec * out.fps - 1e-9)));
+  constexpr int kRounds = 3;
+  // Each round spreads a correction 2 rad frames further: clusters of corrections closer than
+  // that are eased together, each in a window wide enough for every round.
+  const long margin = 2 * rad * kRounds + 1;
+  for (std::size_t ci = 0; ci < corrs.size();) {
+    std::size_t cj = ci;
+    while (cj + 1 < corrs.size() && static_cast<long>(corrs[cj + 1].first - corrs[cj].first) <= 2 * margin) ++cj;
+    const long a = std::max(0L, static_cast<long>(corrs[ci].first) - margin);
+    const long b = std::min(static_cast<long>(nf) - 1, static_cast<long>(corrs[cj].first) + margin);
+    const long n = b - a + 1;
+    std::vector<Corr> corr(n, Corr{}), eased(n);
+    std::vector<float> wide(n);
+    for (std::size_t k = ci; k <= cj; ++k) corr[static_cast<long>(corrs[k].first) - a] = corrs[k].second;
+    ci = cj + 1;
+    bool anyCorr = true;
+    for (int round = 0; round < kRounds && anyCorr; ++round) {
+      std::fill(eased.begin(), eased.end(), Corr{});
+      for (int f = 0; f < kFingers; ++f) {
+        for (int j = 0; j < kJoints; ++j) {
+          bool any = false;
+          for (long i = 0; i < n && !any; ++i) any = corr[i][f][j] != 0.0f;
+          if (!any) continue;
+          for (long i = 0; i < n; ++i) {
+            float best = 0.0f;
+            for (long k = std::max(0L, i - rad); k <= std::min(n - 1, i + rad); ++k) {
+              if (std::abs(corr[k][f][j]) > std::abs(best)) best = corr[k][f][j];
+            }
+            wide[i] = best;
+          }
+          double sum = 0.0;
+          for (long k = -rad; k <= rad; ++k) sum += wide[std::clamp(k, 0L, n - 1)];
+          for (long i = 0; i < n; ++i) {
+            eased[i][f][j] = static_cast<float>(sum / static_cast<double>(2 * rad + 1));
+            sum += wide[std::min(i + rad + 1, n - 1)] - wide[std::max(i - rad, 0L)];
+          }
+        }
+      }
+      anyCorr = false;
+      for (long i = 0; i < n; ++i) {
+        const std::size_t fi = static_cast<std::size_t>(a + i);
+        HandPose p = HandPose::fromParams(hm.frames[fi]);
+        bool moved = false;
+        for (int f = 0; f < kFingers; ++f) {
+          for (int j = 0; j < kJoints; ++j) {
+            const double d = eased[i][f][j] * freeAt[fi][f];
+            if (d == 0.0) continue;
+            const JointRange& r = hand.jointLimits[f][j];
+            p.jointDeg[f][j] = std::clamp(p.jointDeg[f][j] + d, r.minDeg, r.maxDeg);
+            moved = true;
+          }
+        }
+        corr[i] = Corr{};
+        if (!moved) continue;
+        hm.frames[fi] = p.toParams();
+        if (round + 1 == kRounds) continue;
+        const double t = out.frameTimes[fi];
+        auto own = [&](int f, int key) { return ownAt(f, key, t); };
+        HandPose q = p;
+        clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
+        for (int f = 0; f < kFingers; ++f) {
+          for (int j = 0; j < kJoints; ++j) {
+            corr[i][f][j] = static_cast<float>(q.jointDeg[f][j] - p.jointDeg[f][j]);
+            anyCorr = anyCorr || corr[i][f][j] != 0.0f;
+          }
+        }
+      }
+    }
+  }
 }
-
 
 }  // namespace
 

@@ -52,6 +52,8 @@ struct MotionConfig {
   // below its rest height) that the lateral ranges use.
   double lateralReachShare = 0.7;
   double reachProbeDownMm = 8.0;
+  // While a chord is held, the wrist keeps within this of where each pad struck (front-back).
+  double holdSlackMm = 4.0;
   // Long notes: the striking finger's posture is solved again this often while the key is held
   // and the hand moves.
   double holdStepSec = 0.05;
@@ -81,6 +83,9 @@ struct MotionConfig {
   double collisionTurnMaxDeg = 15.0;
   // A striking finger makes way too, except within this time of its key being down.
   double collisionFreeSec = 0.006;
+  // Corrections that keep the free fingers clear of keys and of each other are eased in and
+  // out over this time on either side of the contact.
+  double clearEaseSec = 0.03;
   DepthModel depth;
 };
 

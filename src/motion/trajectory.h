@@ -109,10 +109,14 @@ std::vector<IntervalConstraint> depthConstraints(const Piece& piece, std::span<c
                                                  std::span<const double> padForwardMm);
 
 // The strike point of each note of `side` with the wrist at y = wristY(onset): depth =
-// clamp(wristY + padForward_f, front, back) on the key's strikable range, and x on the key: the
+// clamp(wristY + padForward_f, front + e, back - e) on the key's strikable range (e =
+// kStrikeEdgeMm; a depth within e of a white key's step moves to e in front of it), and x on the key: the
 // centre line (the front part's centre for white keys), or the narrow part's centre where a white
 // key's depth is beyond its wide front part. Notes of the other hand, unfingered notes and notes
 // outside the keyboard keep (0, 0).
+// Strike points keep this far inside a key's depth range and off a white key's step from its
+// wide part to its narrow part (a pad on an edge sits half on the neighbour as the hand moves).
+inline constexpr double kStrikeEdgeMm = 3.0;
 struct StrikePoint {
   double xMm = 0.0;
   double yMm = 0.0;

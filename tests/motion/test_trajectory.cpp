@@ -620,11 +620,15 @@ TEST(StrikePoints, BeyondTheWideFrontPartAWhiteKeyIsStruckOnItsNarrowPart) {
     const std::vector<int> fingers = {3};
     const KeyGeometry& k = kb.key(pitch);
     // Wrist curves that put the middle pad at 30 mm, then at 90 mm, then beyond the key's back.
-    for (double padY : {30.0, 90.0, 400.0}) {
+    // Also a pad just behind the step from the wide part to the narrow part (it moves in front
+    // of the step) and one at the front edge (it moves inside the key).
+    for (double padY : {30.0, 90.0, 400.0, k.wideDepthBackMm + 1.0, 0.5}) {
       const std::vector<IntervalConstraint> c = {at(0.0, padY - 175.0, padY - 175.0)};
       const auto sp = strikePoints(p, fingers, Hand::Right, kb, ContainedSpline(c), kPadForwardMm);
-      EXPECT_DOUBLE_EQ(sp[0].yMm, std::min(padY, k.depthBackMm));
-      EXPECT_DOUBLE_EQ(sp[0].xMm, padY <= k.wideDepthBackMm
+      double want = std::clamp(padY, k.depthFrontMm + kStrikeEdgeMm, k.depthBackMm - kStrikeEdgeMm);
+      if (std::abs(want - k.wideDepthBackMm) < kStrikeEdgeMm) want = k.wideDepthBackMm - kStrikeEdgeMm;
+      EXPECT_DOUBLE_EQ(sp[0].yMm, want) << pitch << " at " << padY;
+      EXPECT_DOUBLE_EQ(sp[0].xMm, want <= k.wideDepthBackMm
                                       ? k.lateralMm
                                       : 0.5 * (k.narrowLeftMm + k.narrowRightMm))
           << pitch << " at " << padY;
