@@ -107,9 +107,32 @@ HandPose poseAt(const WristPath& w, double t, const HandModel& hand) {
 // A held range ends a little before its note's release, so that the hand is free to set off
 // toward the next note (which often starts at that very instant) while the key is still down;
 // the finger keeps the key by its own posture meanwhile.
-std::vector<IntervalConstraint> earlyRelease(std::vector<IntervalConstraint> cs, const MotionConfig& cfg) {
-  for (IntervalConstraint& c : cs) {
-    if (c.t1 > c.t0) c.t1 -= std::min(cfg.handLeavesSec, 0.5 * (c.t1 - c.t0));
+// With `comfortMmPerSec` > 0 (the lateral path) the hand leaves sooner where the next range is
+// far: early enough to get there at that speed, as a pianist lets go of a note before a leap
+// rather than flying across the keys with the key still down (at most half the hold).
+std::vector<IntervalConstraint> earlyRelease(std::vector<IntervalConstraint> cs, const MotionConfig& cfg,
+                                             double comfortMmPerSec = 0.0) {
+  std::vector<double> leave(cs.size(), cfg.handLeavesSec);
+  if (comfortMmPerSec > 0.0) {
+    std::vector<std::size_t> order(cs.size());
+    for (std::size_t i = 0; i < cs.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cs[a].t0 < cs[b].t0; });
+    std::vector<double> starts(cs.size());
+    for (std::size_t k = 0; k < order.size(); ++k) starts[k] = cs[order[k]].t0;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const IntervalConstraint& c = cs[i];
+      if (c.t1 <= c.t0) continue;
+      // The first range that starts as this hold ends (or later).
+      const auto it = std::lower_bound(starts.begin(), starts.end(), c.t1 - 1e-6);
+      if (it == starts.end()) continue;
+      const IntervalConstraint& n = cs[order[static_cast<std::size_t>(it - starts.begin())]];
+      const double d = std::max({0.0, n.lo - c.hi, c.lo - n.hi});
+      leave[i] = std::max(leave[i], d / comfortMmPerSec - std::max(0.0, n.t0 - c.t1));
+    }
+  }
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    IntervalConstraint& c = cs[i];
+    if (c.t1 > c.t0) c.t1 -= std::min(leave[i], 0.5 * (c.t1 - c.t0));
   }
   return cs;
 }
@@ -163,6 +186,34 @@ bool clearOfNeighbours(const HandModel& hand, Hand side, const HandPose& p, int 
   return true;
 }
 
+// Whether finger f, posed as in q, leaves its neighbours room: each, as it is or lifted at its
+// knuckle as far as it goes, clears it (capsule to capsule). A held key is not kept by a posture
+// that no neighbour can get out of the way of (a thumb curled up under the index's knuckle).
+bool leavesRoom(const HandModel& hand, Hand side, const HandPose& q, int f) {
+  constexpr double kGapMm = 0.3;
+  for (int n : {f - 1, f + 1}) {
+    if (n < 0 || n >= kFingers) continue;
+    bool ok = false;
+    for (int lift = 0; lift < 2 && !ok; ++lift) {
+      HandPose r = q;
+      if (lift) r.jointDeg[n][1] = hand.jointLimits[n][1].minDeg;
+      const HandGeometry g = forwardKinematics(hand, side, r);
+      ok = capsuleGap(g.fingers[f], g.fingers[n], kGapMm) >= kGapMm;
+    }
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// Whether finger f reaches `target` from pose p in a posture that leaves its neighbours room.
+bool holdsRoomily(const HandModel& hand, Hand side, const HandPose& p, int f, const glm::dvec3& target) {
+  const StrikeIk ik = solveStrike(hand, side, p, f, target);
+  if (!ik.reached) return false;
+  HandPose q = p;
+  q.jointDeg[f] = ik.jointDeg;
+  return leavesRoom(hand, side, q, f);
+}
+
 // Where a key can be pressed from pose p: the reachable point of the key's surface (a little
 // inside its edges, pressed pressFraction or at least `shallowest` of the travel) nearest to
 // `cur`, among the nearest `tries` candidates, or none. Used for a strike point out of reach
@@ -170,7 +221,7 @@ bool clearOfNeighbours(const HandModel& hand, Hand side, const HandPose& p, int 
 std::optional<glm::dvec3> holdPoint(const HandModel& hand, Hand side, const HandPose& p, int f,
                                     const KeyGeometry& key, const glm::dvec3& cur,
                                     const KeyboardConfig& kc, const MotionConfig& cfg,
-                                    double shallowest, int tries) {
+                                    double shallowest, int tries, bool roomy = false) {
   struct Cand {
     double cost;
     glm::dvec3 at;
@@ -195,9 +246,20 @@ std::optional<glm::dvec3> holdPoint(const HandModel& hand, Hand side, const Hand
   for (const Cand& c : cands) {
     if (c.cost < 1e-9) continue;  // the current target, known not to reach
     if (++tried > tries) break;
-    if (reachesStrike(hand, side, p, f, c.at)) return c.at;
+    if (roomy ? holdsRoomily(hand, side, p, f, c.at) : reachesStrike(hand, side, p, f, c.at)) return c.at;
   }
   return std::nullopt;
+}
+
+// A correction of joint j of finger f from `from` to `to`, as a share of the room the joint has
+// in that direction (-1..1; negative toward its minimum). Eased in time as shares, corrections
+// never carry a joint past its limit, so none is clamped there with a jolt.
+float roomShare(const HandModel& hand, int f, int j, double from, double to) {
+  const JointRange& r = hand.jointLimits[f][j];
+  const double d = to - from;
+  if (d == 0.0) return 0.0f;
+  const double room = d > 0.0 ? r.maxDeg - from : from - r.minDeg;
+  return room > 1e-9 ? static_cast<float>(std::clamp(d / room, -1.0, 1.0)) : 0.0f;
 }
 
 struct OwnKey {
@@ -228,7 +290,7 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
     return -1;
   };
   // Most frames have no trouble at all: each pair is measured once to tell.
-  auto allClear = [&](const HandGeometry& g) {
+  auto allClear = [&](const HandGeometry& g, const std::array<bool, kFingers>& pinned) {
     const double highest = kb.config().blackHeightMm + kAboveMm;
     for (int f = 0; f < kFingers; ++f) {
       if (pinned[f]) continue;
@@ -253,17 +315,27 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return freedom[a] > freedom[b]; });
   bool yield = true;
   HandGeometry g = forwardKinematics(hand, side, p);
-  if (allClear(g)) return;
+  // A finger whose key is down but whose pad is on another key (the hand moving under it between
+  // keyframes) is not holding its key: it lifts off the other one like a free finger.
+  std::array<bool, kFingers> pinnedOk = pinned;
+  for (int f = 0; f < kFingers; ++f) {
+    if (!pinned[f]) continue;
+    const glm::dvec3& pad = g.fingers[f].padMm;
+    const int k = keyUnder(kb, pad.x, pad.y);
+    if (k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k)) pinnedOk[f] = false;
+  }
+  const std::array<bool, kFingers>& pinnedNow = pinnedOk;
+  if (allClear(g, pinnedNow)) return;
   for (int round = 0; round < 8; ++round) {
     bool moved = false, left = false;
     for (int f : order) {
-      if (pinned[f]) continue;
+      if (pinnedNow[f]) continue;
       const int o = trouble(g, f);
       if (o < 0) continue;
       left = true;
-      if (yield && o < kFingers && !pinned[o] && freedom[o] > freedom[f] + 1e-6f) continue;
+      if (yield && o < kFingers && !pinnedNow[o] && freedom[o] > freedom[f] + 1e-6f) continue;
       // Movements (joint changes at full length), in the order tried.
-      std::array<std::array<double, kJoints>, 4> moves{};
+      std::array<std::array<double, kJoints>, 5> moves{};
       int count = 0;
       const double away = o == kFingers ? 0.0 : (o < f ? -towardThumb(f) : towardThumb(f));
       auto add = [&](double spread, double knuckle, double middle) {
@@ -574,7 +646,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       c.hi -= shift;
       xs.push_back(c);
     }
-    w.x = ContainedSpline(earlyRelease(std::move(xs), cfg));
+    w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec));
     // The hand faces the keyboard square (within yawFreeDeg) at every other chord and note.
     if (!yawAt.empty()) {
       std::vector<char> turned(chords.size(), 0);
@@ -711,7 +783,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         constexpr double kReachedMm = 0.1;  // as StrikeIk::reached
         auto wristAt = [&](double t) { return glm::dvec3(w.x.value(t), w.y.value(t), w.z.value(t)); };
         auto holds = [&](double t, const glm::dvec3& target) {
-          return reachesStrike(hand, side, poseAt(w, t, hand), f, target);
+          return holdsRoomily(hand, side, poseAt(w, t, hand), f, target);
         };
         double lastT = on;
         glm::dvec3 last = wristAt(on);
@@ -726,7 +798,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           const glm::dvec3 cur = holdAt.back().second;
           double e = 0.0;
           Keyframe kf = solveAt(t, cur, e);
-          if (e <= kReachedMm) {
+          if (e <= kReachedMm && holds(t, cur)) {
             holdKeys.push_back(kf);
             lastT = t;
             last = now;
@@ -740,7 +812,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           }
           const std::optional<glm::dvec3> slid =
               holdPoint(hand, side, poseAt(w, hi, hand), f, key, cur, kb.config(), cfg,
-                        cfg.holdPressFraction, cfg.holdSlideTries);
+                        cfg.holdPressFraction, cfg.holdSlideTries, true);
           if (slid) {
             holdAt.push_back({hi, *slid});
             holdKeys.push_back(solveAt(hi, *slid, e));
@@ -807,7 +879,16 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const glm::dvec3 letGo(lastHeld.x, lastHeld.y, key.topZMm + 0.3);
       if (off > s.keys.back().t + 1e-9 && off < lift - 1e-9) push(solve(off, letGo, err), false);
       if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, over(lastHeld), err), false);
-      s.down.push_back({std::min(touchOn, on), off});
+      // A key the finger does not reach is not held down: the finger comes as near as it can, and
+      // keeps clear of the other keys on its way (the check reports the note).
+      bool pressesOwn = reachedOn;
+      if (!pressesOwn) {  // near enough that the pad is on its key, pressed, all the same?
+        HandPose q = poseAt(w, on, hand);
+        q.jointDeg[f] = solveStrike(hand, side, q, f, pressed).jointDeg;
+        const glm::dvec3 pad = padPosition(hand, side, q, f);
+        pressesOwn = keyUnder(kb, pad.x, pad.y) == n.pitch && key.topZMm - pad.z >= 0.8 * key.travelMm;
+      }
+      if (pressesOwn) s.down.push_back({std::min(touchOn, on), off});
       ownKeys[f].push_back({start, end, n.pitch});
       chained = chainNext;
       if (!chained) {
@@ -859,7 +940,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   // how free each finger is, and which are holding a key down (see the pass after the loop).
   using Corr = std::array<std::array<float, kJoints>, kFingers>;
   std::vector<std::pair<std::size_t, Corr>> corrs;  // the frames that ask for one, in order
-  std::vector<std::array<float, kFingers>> freeAt(nf);
+  std::vector<std::array<float, kFingers>> freeAt(nf), gapAt(nf);  // gap: to the finger's key going down
   std::vector<std::array<bool, kFingers>> pinnedAt(nf);
   // Whether finger f's strokes are for key `key` at time t (windows sorted by start; few overlap).
   auto ownAt = [&](int f, int key, double t) {
@@ -878,9 +959,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // How free each finger is to make way for a neighbour: 1 when following; inside a stroke 0
     // while its key is down, rising smoothly to 1 over collisionFreeSec before and after.
     std::array<double, kFingers> freedom{};
+    std::array<float, kFingers> fade{};  // time to the finger's key going down, or up (s)
     for (int f = 0; f < kFingers; ++f) {
       liftWeight[f] = 1.0;
       freedom[f] = 1.0;
+      fade[f] = 1e3f;
       std::vector<Stroke>& st = strokes[f];
       std::size_t& c = cursor[f];
       while (c < st.size() && st[c].keys.back().t <= t) ++c;
@@ -890,6 +973,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         double gap = std::numeric_limits<double>::infinity();
         for (const auto& [d0, d1] : st[c].down) gap = std::min(gap, t < d0 ? d0 - t : (t > d1 ? t - d1 : 0.0));
         freedom[f] = ease(gap / cfg.collisionFreeSec);
+        fade[f] = static_cast<float>(std::min(gap, 1e3));
       }
       std::size_t j = 1;
       while (j + 1 < ks.size() && ks[j].t <= t) ++j;
@@ -1003,13 +1087,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       }
       auto own = [&](int f, int key) { return ownAt(f, key, t); };
       for (int f = 0; f < kFingers; ++f) freeAt[fi][f] = static_cast<float>(freedom[f]);
+      gapAt[fi] = fade;
       HandPose q = p;
       clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own);
       Corr c{};
       bool any = false;
       for (int f = 0; f < kFingers; ++f) {
         for (int j = 0; j < kJoints; ++j) {
-          c[f][j] = static_cast<float>(q.jointDeg[f][j] - p.jointDeg[f][j]);
+          c[f][j] = roomShare(hand, f, j, p.jointDeg[f][j], q.jointDeg[f][j]);
           any = any || c[f][j] != 0.0f;
         }
       }
@@ -1071,9 +1156,16 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         bool moved = false;
         for (int f = 0; f < kFingers; ++f) {
           for (int j = 0; j < kJoints; ++j) {
-            const double d = eased[i][f][j] * freeAt[fi][f];
-            if (d == 0.0) continue;
+            // A large correction fades out more slowly (no faster than clearFadeDegPerSec), so
+            // that a finger held far aside does not snap onto its key.
+            const double share = eased[i][f][j];
+            if (share == 0.0f) continue;
             const JointRange& r = hand.jointLimits[f][j];
+            const double room = share > 0.0 ? std::max(0.0, r.maxDeg - p.jointDeg[f][j]) : std::max(0.0, p.jointDeg[f][j] - r.minDeg);
+            const double e = share * room;
+            const double fadeSec = std::hypot(cfg.clearFadeSec, e / cfg.clearFadeDegPerSec);  // a smooth max
+            const double d = e * ease(gapAt[fi][f] / fadeSec);
+            if (d == 0.0) continue;
             p.jointDeg[f][j] = std::clamp(p.jointDeg[f][j] + d, r.minDeg, r.maxDeg);
             moved = true;
           }
@@ -1088,7 +1180,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
         for (int f = 0; f < kFingers; ++f) {
           for (int j = 0; j < kJoints; ++j) {
-            corr[i][f][j] = static_cast<float>(q.jointDeg[f][j] - p.jointDeg[f][j]);
+            corr[i][f][j] = roomShare(hand, f, j, p.jointDeg[f][j], q.jointDeg[f][j]);
             anyCorr = anyCorr || corr[i][f][j] != 0.0f;
           }
         }

@@ -60,6 +60,8 @@ struct MotionConfig {
   double holdMoveMm = 2.0;
   // The hand may leave a held note's range this long before the note's release.
   double handLeavesSec = 0.025;
+  // ... and sooner before a leap: early enough to cover it at this lateral speed (mm/s).
+  double leapComfortMmPerSec = 1500.0;
   // A held key is kept by sliding the pad on it, or let go early, where the hand moves on and
   // the finger no longer reaches its strike point (checked at the hold keyframes, the moment
   // found to 4 ms).
@@ -86,6 +88,9 @@ struct MotionConfig {
   // Corrections that keep the free fingers clear of keys and of each other are eased in and
   // out over this time on either side of the contact.
   double clearEaseSec = 0.03;
+  // ... and fade out over this time before a finger's key goes down (and in after it is up).
+  double clearFadeSec = 0.006;
+  double clearFadeDegPerSec = 2500.0;
   DepthModel depth;
 };
 

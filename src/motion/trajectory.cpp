@@ -407,7 +407,10 @@ std::pair<double, double> chordSpan(const Piece& piece,
 Range strikePadRange(const KeyGeometry& k, const DepthModel& model, int f) {
   const double p = std::clamp(model.idealDepthMm[static_cast<std::size_t>(f - 1)], k.depthFrontMm,
                               k.depthBackMm);
-  return {std::max(k.depthFrontMm, p - model.slackMm), std::min(k.depthBackMm, p + model.slackMm)};
+  // A white key whose ideal lies on its wide front part is struck there: its narrow part between
+  // the black keys leaves two neighbouring fingers no room side by side.
+  const double back = !k.black && p <= k.wideDepthBackMm ? k.wideDepthBackMm - kStrikeEdgeMm : k.depthBackMm;
+  return {std::max(k.depthFrontMm, p - model.slackMm), std::max(p, std::min(back, p + model.slackMm))};
 }
 
 }  // namespace

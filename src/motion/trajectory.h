@@ -90,7 +90,9 @@ std::vector<IntervalConstraint> lateralConstraints(const Piece& piece, std::span
 // For a note with finger f on key k, with p = clamp(idealDepth_f, front_k, back_k), the nearest
 // point of the key to the finger's ideal:
 //   strike (an instant at the chord's onset): the pad in the reference posture within +-slackMm
-//     of p and on the key:  wrist y in [max(front, p - slack) - pf, min(back, p + slack) - pf];
+//     of p and on the key:  wrist y in [max(front, p - slack) - pf, min(back, p + slack) - pf]
+//     (a white key whose p lies on its wide front part: back = the wide part's end minus
+//     kStrikeEdgeMm, since its narrow part leaves two neighbouring fingers no room side by side);
 //   hold (onset to the chord's earliest release): the pad stays where it struck and the finger
 //     reaches +-slackMm from its reference posture by flexing: the strike range widened by slack.
 // Chords take the intersection over their notes, as the lateral constraints do. A chord whose

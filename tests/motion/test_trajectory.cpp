@@ -544,11 +544,14 @@ TEST(DepthConstraints, StrikeAndHoldRangesFollowTheIdealDepthOnTheKey) {
   const auto cs = depthConstraints(p, fingers, Hand::Right, kb, model, kPadForwardMm);
   ASSERT_EQ(cs.size(), 4u);
   const double s = model.slackMm;
-  // White key, index: ideal 45 lies on the key; the pad within 45 +- 20.
+  // White key, index: ideal 45 lies on the key's wide front part; the pad within 45 +- 20, and
+  // on that part (kStrikeEdgeMm in front of its end), not between the black keys.
+  const double wideEnd = kb.key(60).wideDepthBackMm - kStrikeEdgeMm;
   EXPECT_EQ(cs[0].t0, 0.0);
   EXPECT_EQ(cs[0].t1, 0.0);
   EXPECT_DOUBLE_EQ(cs[0].lo, 45.0 - s - 165.0);
-  EXPECT_DOUBLE_EQ(cs[0].hi, 45.0 + s - 165.0);
+  EXPECT_DOUBLE_EQ(cs[0].hi, std::min(45.0 + s, wideEnd) - 165.0);
+  EXPECT_LT(cs[0].hi, 45.0 + s - 165.0);
   EXPECT_EQ(cs[1].t1, 0.5);
   EXPECT_DOUBLE_EQ(cs[1].lo, cs[0].lo - s);
   EXPECT_DOUBLE_EQ(cs[1].hi, cs[0].hi + s);
@@ -587,7 +590,7 @@ TEST(DepthConstraints, AChordThatCannotStrikeNearItsIdealsStrikesAnywhereOnItsKe
       depthConstraints(near, std::vector<int>{2, 4}, Hand::Right, kb, model, kPadForwardMm);
   ASSERT_EQ(a.size(), 2u);
   EXPECT_DOUBLE_EQ(a[0].lo, 45.0 - s - 165.0);
-  EXPECT_DOUBLE_EQ(a[0].hi, 45.0 + s - 165.0);
+  EXPECT_DOUBLE_EQ(a[0].hi, std::min(45.0 + s, kb.key(64).wideDepthBackMm - kStrikeEdgeMm) - 165.0);
   // Thumb on C#4, middle on E4: near their ideals the wrist would be at [-40, -20] and
   // [-145, -105]; anywhere on the keys it is [-40, 50] and [-175, -30].
   const Piece far = chord({61, 64});
