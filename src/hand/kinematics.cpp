@@ -808,6 +808,11 @@ StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int
   return strike(hand, side, pose, finger, targetMm, false);
 }
 
+StrikeIk solveStrikeIfReached(const HandModel& hand, Hand side, const HandPose& pose, int finger,
+                              const glm::dvec3& targetMm) {
+  return strike(hand, side, pose, finger, targetMm, true);
+}
+
 bool reachesStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
                    const glm::dvec3& targetMm) {
   return strike(hand, side, pose, finger, targetMm, true).reached;

@@ -94,6 +94,12 @@ struct StrikeIk {
 // the nearest pad position found, with reached = false.
 StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
                      const glm::dvec3& targetMm);
+// solveStrike where the target is reached in closed form (the same posture, bit for bit); else
+// reached is false and the joints mean nothing: no search for the nearest posture is made, so a
+// target at the very edge of reach that only that search gets within 0.1 mm of (about 0.4 % of
+// those reached) counts as not reached, as in reachesStrike.
+StrikeIk solveStrikeIfReached(const HandModel& hand, Hand side, const HandPose& pose, int finger,
+                              const glm::dvec3& targetMm);
 // solveStrike(...).reached, without the search for the nearest posture when the target is out
 // of reach (the cheap test for searches over wrist positions).
 bool reachesStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,

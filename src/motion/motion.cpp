@@ -191,23 +191,26 @@ bool clearOfNeighbours(const HandModel& hand, Hand side, const HandPose& p, int 
 // that no neighbour can get out of the way of (a thumb curled up under the index's knuckle).
 bool leavesRoom(const HandModel& hand, Hand side, const HandPose& q, int f) {
   constexpr double kGapMm = 0.3;
+  const HandGeometry g = forwardKinematics(hand, side, q);
+  HandPose lifted = q;
+  bool anyLifted = false;
   for (int n : {f - 1, f + 1}) {
-    if (n < 0 || n >= kFingers) continue;
-    bool ok = false;
-    for (int lift = 0; lift < 2 && !ok; ++lift) {
-      HandPose r = q;
-      if (lift) r.jointDeg[n][1] = hand.jointLimits[n][1].minDeg;
-      const HandGeometry g = forwardKinematics(hand, side, r);
-      ok = capsuleGap(g.fingers[f], g.fingers[n], kGapMm) >= kGapMm;
-    }
-    if (!ok) return false;
+    if (n < 0 || n >= kFingers || capsuleGap(g.fingers[f], g.fingers[n], kGapMm) >= kGapMm) continue;
+    lifted.jointDeg[n][1] = hand.jointLimits[n][1].minDeg;
+    anyLifted = true;
+  }
+  if (!anyLifted) return true;
+  const HandGeometry h = forwardKinematics(hand, side, lifted);
+  for (int n : {f - 1, f + 1}) {
+    if (n < 0 || n >= kFingers || lifted.jointDeg[n][1] == q.jointDeg[n][1]) continue;
+    if (capsuleGap(h.fingers[f], h.fingers[n], kGapMm) < kGapMm) return false;
   }
   return true;
 }
 
 // Whether finger f reaches `target` from pose p in a posture that leaves its neighbours room.
 bool holdsRoomily(const HandModel& hand, Hand side, const HandPose& p, int f, const glm::dvec3& target) {
-  const StrikeIk ik = solveStrike(hand, side, p, f, target);
+  const StrikeIk ik = solveStrikeIfReached(hand, side, p, f, target);
   if (!ik.reached) return false;
   HandPose q = p;
   q.jointDeg[f] = ik.jointDeg;
@@ -780,7 +783,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // holdMoveMm since the last solution; these solutions are the stroke's hold keyframes.
       std::vector<Keyframe> holdKeys;
       {
-        constexpr double kReachedMm = 0.1;  // as StrikeIk::reached
         auto wristAt = [&](double t) { return glm::dvec3(w.x.value(t), w.y.value(t), w.z.value(t)); };
         auto holds = [&](double t, const glm::dvec3& target) {
           return holdsRoomily(hand, side, poseAt(w, t, hand), f, target);
@@ -789,16 +791,26 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         glm::dvec3 last = wristAt(on);
         // The last check is at the end of the hold (the hand often sets off in its last moments).
         const double holdEnd = off - cfg.keyDownSec;
-        for (double step = on + 0.01; reachedOn && step < holdEnd + 0.01 - 1e-9; step += 0.01) {
+        // Checked every 10 ms, and as often as every 4 ms where the wrist moves fast (a hold
+        // keyframe every holdMoveMm of wrist travel keeps the pad on its key in between).
+        for (double step = on; reachedOn;) {
+          const double speed = glm::length(glm::dvec3(w.x.slope(step), w.y.slope(step), w.z.slope(step)));
+          step += std::clamp(cfg.holdMoveMm / std::max(speed, 1e-9), 0.004, 0.01);
+          if (step >= holdEnd + 0.01 - 1e-9) break;
           const double t = std::min(step, holdEnd);
           const bool endCheck = t >= holdEnd - 1e-9;
           const glm::dvec3 now = wristAt(t);
           if (!endCheck && t - lastT < cfg.holdStepSec && glm::length(now - last) < cfg.holdMoveMm) continue;
           if (endCheck && t - lastT < 0.002) break;
           const glm::dvec3 cur = holdAt.back().second;
-          double e = 0.0;
-          Keyframe kf = solveAt(t, cur, e);
-          if (e <= kReachedMm && holds(t, cur)) {
+          const HandPose pt = poseAt(w, t, hand);
+          const StrikeIk ik = solveStrikeIfReached(hand, side, pt, f, cur);
+          Keyframe kf;
+          kf.t = t;
+          for (int j = 0; j < kJoints; ++j) kf.offset[j] = ik.jointDeg[j] - pt.jointDeg[f][j];
+          HandPose held = pt;
+          held.jointDeg[f] = ik.jointDeg;
+          if (ik.reached && leavesRoom(hand, side, held, f)) {
             holdKeys.push_back(kf);
             lastT = t;
             last = now;
@@ -815,6 +827,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
                         cfg.holdPressFraction, cfg.holdSlideTries, true);
           if (slid) {
             holdAt.push_back({hi, *slid});
+            double e = 0.0;
             holdKeys.push_back(solveAt(hi, *slid, e));
             lastT = hi;
             last = wristAt(hi);

@@ -594,9 +594,16 @@ TEST(StrikeIk, ReachTestAgreesWithTheSolver) {
     glm::dvec3 target = padPosition(m, side, q, f);
     if (trial % 3 == 1) target += glm::dvec3(uniform(rng, -8, 8), uniform(rng, -8, 8), uniform(rng, -8, 8));
     if (trial % 3 == 2) target += glm::dvec3(uniform(rng, -120, 120), uniform(rng, -120, 120), uniform(rng, -60, 60));
-    const bool full = solveStrike(m, side, p, f, target).reached;
+    const StrikeIk fullIk = solveStrike(m, side, p, f, target);
+    const bool full = fullIk.reached;
     SCOPED_TRACE(testing::Message() << "trial " << trial << " finger " << f);
     EXPECT_EQ(reachesStrike(m, side, p, f, target), full);
+    // The posture without the search: the same where it reaches.
+    const StrikeIk cheap = solveStrikeIfReached(m, side, p, f, target);
+    EXPECT_EQ(cheap.reached, reachesStrike(m, side, p, f, target));
+    if (cheap.reached && full) {
+      for (int j = 0; j < kJoints; ++j) EXPECT_EQ(cheap.jointDeg[j], fullIk.jointDeg[j]);
+    }
     (full ? reached : missed) += 1;
   }
   // Both answers occur often enough for the agreement to mean something.
