@@ -550,8 +550,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       }
       HandPose p = poseAt(w, on, hand);
       double yaw = 0.0, forward = 0.0;
+      double drop = 0.0;  // the wrist lower than the probe height: a wide stretch flattens the hand
       auto reaches = [&](double x) {
-        p.rootMm = glm::dvec3(x, w.y.value(on) + forward, zProbe);
+        p.rootMm = glm::dvec3(x, w.y.value(on) + forward, zProbe - drop);
         p.yawDeg = yaw;
         for (std::size_t k = 0; k < cn.size(); ++k) {
           if (!reachesStrike(hand, side, p, fing[cn[k]] - 1, targets[k])) return false;
@@ -581,11 +582,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // its black key's front, the wrist forward, the other fingers deeper on their keys).
       constexpr double kYaws[] = {0.0, 8.0, -8.0, 16.0, -16.0};
       constexpr int kTurned = 4 * 5, kForward = 2 * 5;
-      for (int attempt = 0; attempt < kTurned + kForward && !found; ++attempt) {
-        const bool fwd = attempt >= kTurned;
-        const int variant = fwd ? 1 : attempt % 4;
-        yaw = kYaws[fwd ? (attempt - kTurned) % 5 : attempt / 4];
-        forward = fwd ? 20.0 * (1 + (attempt - kTurned) / 5) : 0.0;
+      for (int attempt = 0; attempt < 4 * (kTurned + kForward) && !found; ++attempt) {
+        drop = 10.0 * (attempt / (kTurned + kForward));
+        const int a = attempt % (kTurned + kForward);
+        const bool fwd = a >= kTurned;
+        const int variant = fwd ? 1 : a % 4;
+        yaw = kYaws[fwd ? (a - kTurned) % 5 : a / 4];
+        forward = fwd ? 20.0 * (1 + (a - kTurned) / 5) : 0.0;
         if (fwd) targets = ideal;
         if (variant == 0) targets = ideal;
         if (variant > 0) {
@@ -677,9 +680,18 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       HandPose p;
       p.rootMm = glm::dvec3(w.x.value(n.onsetSec), w.y.value(n.onsetSec), 0.0);
       p.rollDeg = -w.roll(n.onsetSec);
+      p.yawDeg = w.yaw.value(n.onsetSec);
+      // The strike point may move a little across its key (the stroke moves it where it must):
+      // a finger a hair outside its sideways range does not make the whole hand drop.
+      const LateralRange across = strikableWidthAt(key, target.y, kc.whiteKeyPitchMm);
       auto reaches = [&](double z) {
         p.rootMm.z = z;
-        return reachesStrike(hand, side, p, f, target);
+        for (double dx : {0.0, -2.5, 2.5, -5.0, 5.0}) {
+          const double x = target.x + dx;
+          if (dx != 0.0 && (x < across.loMm + kStrikeEdgeMm || x > across.hiMm - kStrikeEdgeMm)) continue;
+          if (reachesStrike(hand, side, p, f, glm::dvec3(x, target.y, target.z))) return true;
+        }
+        return false;
       };
       double lo = target.z - refPad[f].z - 40.0, hi = target.z - refPad[f].z + 80.0;
       double high;
@@ -699,9 +711,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const double low = (overBlack ? kc.blackHeightMm : 0.0) + cfg.clearanceMm - lowestFollow;
       highOf[i] = high;
       lowOf[i] = low;
+
     }
-    // A chord's notes share one range: the lowest of their highs, the highest of their lows.
-    for (const Chord& c : chords) {
+    // A chord's notes share one range: the lowest of their highs, the highest of their lows. It
+    // holds until the next chord: the height a stretched chord needs (a low, flat hand) is not
+    // kept over the notes played while it is held; the held keys stay down while they reach.
+    for (std::size_t ci = 0; ci < chords.size(); ++ci) {
+      const Chord& c = chords[ci];
+      const double nextOn = ci + 1 < chords.size() ? chords[ci + 1].onsetSec : std::numeric_limits<double>::infinity();
       double high = std::numeric_limits<double>::infinity(), low = -high, t1 = c.onsetSec;
       int first = -1;
       for (int i : c.notes) {
@@ -716,6 +733,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (int i : c.notes) {
         if (fing[i] != 0) shortest = std::min(shortest, piece.notes[i].offsetSec);
       }
+      shortest = std::min(shortest, nextOn);
       zs.push_back({c.onsetSec, std::max(c.onsetSec, shortest), std::min(low, high) - cfg.heightGiveMm, high, first});
     }
     if (zs.empty()) zs.push_back({0.0, 0.0, 0.0, 0.0, -1});
@@ -1254,8 +1272,27 @@ Motion planMotion(const Piece& piece, std::span<const int> fingers, const Keyboa
   const long first = static_cast<long>(std::ceil(std::max(0.0, config.framesFromSec) * config.fps - 1e-9));
   const long last = static_cast<long>(std::ceil(end * config.fps));
   for (long k = first; k <= last; ++k) m.frameTimes.push_back(static_cast<double>(k) / config.fps);
-  planHand(piece, fingers, Hand::Right, keyboard, hand, config, m);
-  planHand(piece, fingers, Hand::Left, keyboard, hand, config, m);
+  // A key struck again while its note still sounds (overlapping notes of one pitch, common in
+  // performed MIDI) is let go first: the finger that holds it comes up repeatLiftSec before the
+  // next strike, so that two fingers never press one key.
+  Piece trimmed = piece;
+  {
+    std::vector<int> order(piece.notes.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const Note& x = piece.notes[a];
+      const Note& y = piece.notes[b];
+      return x.pitch != y.pitch ? x.pitch < y.pitch : x.onsetSec < y.onsetSec;
+    });
+    for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+      Note& a = trimmed.notes[order[k]];
+      const Note& b = piece.notes[order[k + 1]];
+      if (b.pitch != a.pitch || b.onsetSec <= a.onsetSec || a.offsetSec <= b.onsetSec) continue;
+      a.offsetSec = std::max(a.onsetSec + config.minPressSec, std::min(a.offsetSec, b.onsetSec - config.repeatLiftSec));
+    }
+  }
+  planHand(trimmed, fingers, Hand::Right, keyboard, hand, config, m);
+  planHand(trimmed, fingers, Hand::Left, keyboard, hand, config, m);
   return m;
 }
 

@@ -43,7 +43,7 @@ struct MotionConfig {
   double clearanceMm = 2.0;
   // The wrist stands this much lower than the striking finger's reach allows at the onset, so
   // that the finger still reaches while the hand moves during the hold.
-  double reachMarginMm = 1.0;
+  double reachMarginMm = 6.0;
   // The wrist may stand this much below the height that clears the keys (the following fingers
   // then lift themselves clear), so that a held note's reach and the next note's clearance need
   // not conflict.
