@@ -150,6 +150,18 @@ std::string describe(const Piece& piece, int n) {
 double capsuleGap(const FingerGeometry& a, const FingerGeometry& b,
                   double beyondMm = std::numeric_limits<double>::infinity()) {
   double gap = std::numeric_limits<double>::infinity();
+  if (beyondMm < gap) {
+    // Whole fingers first: a sphere around each (most pairs of a hand are far apart).
+    auto sphere = [](const FingerGeometry& g, glm::dvec3& c) {
+      c = 0.5 * (g.jointMm[0] + g.jointMm[3]);
+      double r2 = 0.0;
+      for (const glm::dvec3& j : g.jointMm) r2 = std::max(r2, glm::dot(j - c, j - c));
+      return std::sqrt(r2) + std::max({g.radiusMm[0], g.radiusMm[1], g.radiusMm[2]});
+    };
+    glm::dvec3 ca, cb;
+    const double reach = sphere(a, ca) + sphere(b, cb) + beyondMm;
+    if (glm::dot(ca - cb, ca - cb) > reach * reach) return gap;
+  }
   for (int sa = 0; sa < 3; ++sa) {
     const glm::dvec3 ca = 0.5 * (a.jointMm[sa] + a.jointMm[sa + 1]);
     const double ra = 0.5 * glm::length(a.jointMm[sa + 1] - a.jointMm[sa]) + a.radiusMm[sa];
@@ -279,7 +291,7 @@ struct OwnKey {
 template <class Own>
 void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, HandPose& p,
                       const std::array<bool, kFingers>& pinned, const std::array<float, kFingers>& freedom,
-                      const Own& own) {
+                      const Own& own, const HandGeometry* known = nullptr) {
   constexpr double kGapMm = 0.3, kAboveMm = 0.3;
   // The first trouble of finger f in geometry g: -1 none, 5 its pad is low over a key, else the
   // finger it touches.
@@ -317,7 +329,7 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
   std::array<int, kFingers> order{1, 2, 3, 4, 0};
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return freedom[a] > freedom[b]; });
   bool yield = true;
-  HandGeometry g = forwardKinematics(hand, side, p);
+  HandGeometry g = known ? *known : forwardKinematics(hand, side, p);
   // A finger whose key is down but whose pad is on another key (the hand moving under it between
   // keyframes) is not holding its key: it lifts off the other one like a free finger.
   std::array<bool, kFingers> pinnedOk = pinned;
@@ -747,11 +759,17 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   std::array<std::vector<OwnKey>, kFingers> ownKeys;  // the keys each finger's strokes are for
   // Times in seconds, not frames: the motion is the same curve at every frame rate.
   const double minPress = cfg.minPressSec;
-  for (int f = 0; f < kFingers; ++f) {
-    std::vector<int>& list = byFinger[f];
+  for (std::vector<int>& list : byFinger) {
     std::stable_sort(list.begin(), list.end(), [&](int a, int b) {
       return piece.notes[a].onsetSec < piece.notes[b].onsetSec;
     });
+  }
+  auto pressedTarget = [&](int i) {
+    const KeyGeometry& k = kb.key(piece.notes[i].pitch);
+    return glm::dvec3(sp[i].xMm, sp[i].yMm, k.topZMm - cfg.pressFraction * k.travelMm);
+  };
+  for (int f = 0; f < kFingers; ++f) {
+    std::vector<int>& list = byFinger[f];
     double freeFrom = -std::numeric_limits<double>::infinity();
     // Notes of one finger close together (less than a release and a lead apart) share one
     // stroke: the finger goes from over one key to over the next without returning to its
@@ -768,6 +786,28 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
                                                 : std::numeric_limits<double>::infinity();
       // The same finger plays again: release in time to come back up over the key.
       if (nextOn < std::numeric_limits<double>::infinity()) off = std::min(off, std::max(on + minPress, nextOn - cfg.repeatLiftSec));
+      // Legato into a neighbouring finger: where the two fingers, this one still down and the
+      // neighbour pressing its key, would touch, this one lets go before the neighbour comes
+      // down (legatoLiftSec before its onset), as a pianist lifts a finger out of the way.
+      for (int g : {f - 1, f + 1}) {
+        if (g < 0 || g >= kFingers) continue;
+        const std::vector<int>& other = byFinger[g];
+        auto it = std::upper_bound(other.begin(), other.end(), on,
+                                   [&](double x, int j) { return x < piece.notes[j].onsetSec; });
+        for (; it != other.end() && piece.notes[*it].onsetSec < off; ++it) {
+          const double onJ = piece.notes[*it].onsetSec;
+          HandPose q = poseAt(w, onJ, hand);
+          const StrikeIk a = solveStrikeIfReached(hand, side, q, f, pressedTarget(i));
+          const StrikeIk b = solveStrikeIfReached(hand, side, q, g, pressedTarget(*it));
+          if (!a.reached || !b.reached) continue;
+          q.jointDeg[f] = a.jointDeg;
+          q.jointDeg[g] = b.jointDeg;
+          const HandGeometry gq = forwardKinematics(hand, side, q);
+          if (capsuleGap(gq.fingers[f], gq.fingers[g], 0.3) >= 0.3) continue;
+          off = std::max(on + minPress, std::min(off, onJ - cfg.legatoLiftSec));
+          break;
+        }
+      }
       // While the key is held the hand may move on (toward the next notes): the pad keeps the
       // key at the strike point while it reaches it, else slides to the nearest point of the
       // key's surface it reaches (pressed at least holdPressFraction); where it reaches none the
@@ -1067,8 +1107,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // both turn their spread away, each by its freedom (a smooth function of the overlap and of
     // the time to its own key's press, so that the motion stays continuous); a finger whose key
     // is down keeps its course.
+    // The geometry of the last pass, kept for clearFreeFingers where nothing changed after it.
+    HandGeometry lastG;
+    bool lastGValid = false;
     for (int pass = 0; pass < 2; ++pass) {
       const HandGeometry g = forwardKinematics(hand, side, p);
+      lastG = g;
+      lastGValid = true;
       std::array<double, kFingers> turnBy{}, raiseBy{};
       bool any = false;
       for (int a = 0; a + 1 < kFingers; ++a) {
@@ -1099,13 +1144,16 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (!any) break;
       for (int q = 0; q < kFingers; ++q) p.jointDeg[q][0] += turnBy[q];
       for (int q = 0; q < kFingers; ++q) p.jointDeg[q][1] += raiseBy[q];
+      lastGValid = false;
     }
     // Following postures move with the mean spread while a stroke's offsets were solved against
     // the posture at its keyframes: keep the sum inside the joint ranges.
     for (int f = 0; f < kFingers; ++f) {
       for (int q = 0; q < kJoints; ++q) {
         const JointRange& r = hand.jointLimits[f][q];
-        p.jointDeg[f][q] = softClamp(p.jointDeg[f][q], r.minDeg, r.maxDeg);
+        const double v = softClamp(p.jointDeg[f][q], r.minDeg, r.maxDeg);
+        if (v != p.jointDeg[f][q]) lastGValid = false;
+        p.jointDeg[f][q] = v;
       }
     }
     {
@@ -1120,7 +1168,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (int f = 0; f < kFingers; ++f) freeAt[fi][f] = static_cast<float>(freedom[f]);
       gapAt[fi] = fade;
       HandPose q = p;
-      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own);
+      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, lastGValid ? &lastG : nullptr);
       Corr c{};
       bool any = false;
       for (int f = 0; f < kFingers; ++f) {

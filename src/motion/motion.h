@@ -39,6 +39,9 @@ struct MotionConfig {
   // repeatLiftSec before that onset, to come back up over the key.
   double minPressSec = 0.01;
   double repeatLiftSec = 0.012;
+  // A finger whose held key would touch a neighbour pressing the next key lets go this long
+  // before that onset.
+  double legatoLiftSec = 0.03;
   // Fingers that are not playing keep their pads at least this far above the black-key tops.
   double clearanceMm = 2.0;
   // The wrist stands this much lower than the striking finger's reach allows at the onset, so
