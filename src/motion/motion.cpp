@@ -797,13 +797,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         for (; it != other.end() && piece.notes[*it].onsetSec < off; ++it) {
           const double onJ = piece.notes[*it].onsetSec;
           HandPose q = poseAt(w, onJ, hand);
-          const StrikeIk a = solveStrikeIfReached(hand, side, q, f, pressedTarget(i));
-          const StrikeIk b = solveStrikeIfReached(hand, side, q, g, pressedTarget(*it));
-          if (!a.reached || !b.reached) continue;
+          // (Where a finger does not reach its key there, its nearest posture: a hold slides or
+          // lets go later, and a strike moves on its key, near where that posture is.)
+          const StrikeIk a = solveStrike(hand, side, q, f, pressedTarget(i));
+          const StrikeIk b = solveStrike(hand, side, q, g, pressedTarget(*it));
           q.jointDeg[f] = a.jointDeg;
           q.jointDeg[g] = b.jointDeg;
           const HandGeometry gq = forwardKinematics(hand, side, q);
-          if (capsuleGap(gq.fingers[f], gq.fingers[g], 0.3) >= 0.3) continue;
+          if (capsuleGap(gq.fingers[f], gq.fingers[g], cfg.legatoGapMm) >= cfg.legatoGapMm) continue;
           off = std::max(on + minPress, std::min(off, onJ - cfg.legatoLiftSec));
           break;
         }

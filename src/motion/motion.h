@@ -42,6 +42,7 @@ struct MotionConfig {
   // A finger whose held key would touch a neighbour pressing the next key lets go this long
   // before that onset.
   double legatoLiftSec = 0.03;
+  double legatoGapMm = 2.0;  // ... where they would come closer than this
   // Fingers that are not playing keep their pads at least this far above the black-key tops.
   double clearanceMm = 2.0;
   // The wrist stands this much lower than the striking finger's reach allows at the onset, so

@@ -125,8 +125,8 @@ TEST(MotionSmoothness, JointVelocityIsContinuous) {
 }
 
 // Every corpus score, both hands, adult medium hand: the figures are printed for each file. The
-// beginner pieces (single lines and simple chords) must be played exactly: every key pressed at
-// its onset by its finger, frame F1 at least 0.98; no piece may break a joint limit.
+// pianobooster pieces (single lines and simple chords) must be played exactly: every key pressed
+// at its onset by its finger, frame F1 at least 0.99; no piece may break a joint limit.
 TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
   KENBAN_REQUIRE_CORPUS(corpus);
   std::vector<std::filesystem::path> files;
@@ -159,15 +159,20 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
     worstF1 = std::min(worstF1, r.f1);
     peak = std::max({peak, r.peakSpeedRightMps, r.peakSpeedLeftMps});
     EXPECT_EQ(r.jointViolations, 0) << rel << (r.jointExamples.empty() ? "" : ": " + r.jointExamples[0]);
-    if (rel.find("BeginnerCourse") != std::string::npos) {
+    if (rel.find("pianobooster") != std::string::npos) {
       EXPECT_EQ(r.notesAccurate, r.notes) << rel << (r.inaccurate.empty() ? "" : ": " + r.inaccurate[0]);
-      EXPECT_GE(r.f1, 0.98) << rel;
+      EXPECT_GE(r.f1, 0.99) << rel;
     }
   }
   std::printf("[ measured ] all %zu files: %ld notes, accuracy %.3f %%, worst F1 %.4f, joints %ld, "
               "collisions %ld, accidental %ld, peak hand speed %.2f m/s\n",
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, accidental, peak);
+  // Guards against losing ground on the whole corpus (the figures of this version: 99.23 %,
+  // 474 colliding finger pairs x frames, 155 accidental presses, out of about 370,000 frames).
+  EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.0);
+  EXPECT_LE(collisions, 600);
+  EXPECT_LE(accidental, 200);
 }
 
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame

@@ -233,5 +233,129 @@ TEST(Motion, WideChordsAreReached) {
   }
 }
 
+// Frames in which the pad of finger f (1..5) of `side` is pressed at least `share` of the key's
+// travel into key `pitch`.
+int framesPressed(const Motion& m, Hand side, int f, int pitch, double share) {
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const HandMotion& hm = side == Hand::Right ? m.right : m.left;
+  const KeyGeometry& k = kb.key(pitch);
+  int n = 0;
+  for (const auto& frame : hm.frames) {
+    const glm::dvec3 pad = padPosition(hand, side, HandPose::fromParams(frame), f - 1);
+    if (keyUnder(kb, pad.x, pad.y) == pitch && k.topZMm - pad.z >= share * k.travelMm) ++n;
+  }
+  return n;
+}
+
+Note note(int pitch, Hand hand, double on, double off) {
+  Note n;
+  n.pitch = pitch;
+  n.hand = hand;
+  n.onsetSec = on;
+  n.offsetSec = off;
+  return n;
+}
+
+// A dyad held long (ring on F5, little finger on Ab5, the little finger stretched onto the black
+// key's front) keeps both keys down to its release: the wrist stays near where it struck instead
+// of drifting toward the next notes' depth, which would pull the little finger off its key.
+TEST(Motion, AHeldDyadKeepsItsKeysDown) {
+  Piece p;
+  p.notes = {note(77, Hand::Right, 0.5, 2.3), note(80, Hand::Right, 0.5, 2.3),
+             note(73, Hand::Right, 2.3, 3.5), note(77, Hand::Right, 2.3, 3.5)};
+  const std::vector<int> fingers = {4, 5, 2, 4};
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const Motion m = planMotion(p, fingers, kb, hand);
+  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  // Down (half the travel, as the frame F1 counts a key) from the onset to the release.
+  const int want = static_cast<int>((2.3 - 0.5) * m.fps) - 3;
+  EXPECT_GE(framesPressed(m, Hand::Right, 5, 80, 0.5), want);
+  EXPECT_GE(framesPressed(m, Hand::Right, 4, 77, 0.5), want);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+}
+
+// A key struck again while its note still sounds (overlapping notes of one pitch, as performed
+// MIDI has them), by another finger: the first finger lets go before the second comes down, so
+// that never are two pads pressing one key.
+TEST(Motion, AKeyStruckAgainIsLetGoFirst) {
+  Piece p;
+  p.notes = {note(76, Hand::Right, 0.5, 1.3), note(76, Hand::Right, 1.0, 1.5), note(74, Hand::Right, 1.5, 2.0)};
+  const std::vector<int> fingers = {2, 4, 2};  // not neighbours: only the re-strike rule applies
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const Motion m = planMotion(p, fingers, kb, hand);
+  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  const HandModel& h = hand;
+  int both = 0;
+  for (const auto& frame : m.right.frames) {
+    const HandPose pose = HandPose::fromParams(frame);
+    const glm::dvec3 a = padPosition(h, Hand::Right, pose, 1), b = padPosition(h, Hand::Right, pose, 2);
+    const KeyGeometry& k = kb.key(76);
+    if (keyUnder(kb, a.x, a.y) == 76 && a.z < k.topZMm && keyUnder(kb, b.x, b.y) == 76 && b.z < k.topZMm) ++both;
+  }
+  EXPECT_EQ(both, 0);
+  // The index held E5 until shortly before the ring finger struck it.
+  EXPECT_GE(framesPressed(m, Hand::Right, 2, 76, 0.5), static_cast<int>(0.45 * m.fps));
+}
+
+// Legato between neighbouring fingers a semitone apart (the left hand's middle finger on G3 held
+// into the index on Ab3, which the wrist reaches only by turning the two fingers toward each
+// other): the held finger lets go before the neighbour presses, rather than the two touching.
+TEST(Motion, LegatoIntoANeighbourLetsGoBeforeTheyTouch) {
+  Piece p;
+  const std::vector<int> pitches = {53, 56, 55, 56, 48, 51};
+  const std::vector<int> fingers = {3, 2, 3, 2, 5, 4};
+  for (std::size_t i = 0; i < pitches.size(); ++i) {
+    p.notes.push_back(note(pitches[i], Hand::Left, 0.5 + 0.107 * i, 0.5 + 0.107 * i + 0.124));
+  }
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const Motion m = planMotion(p, fingers, kb, hand);
+  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+}
+
+// A chord wider than the hand: the note it cannot reach is reported, and the finger that
+// does not reach it presses no other key on its way.
+TEST(Motion, AKeyOutOfReachIsReportedAndNoOtherKeyPressed) {
+  Piece p;
+  p.notes = {note(41, Hand::Left, 0.5, 1.5), note(48, Hand::Left, 0.5, 1.5), note(57, Hand::Left, 0.5, 1.5)};
+  const std::vector<int> fingers = {5, 3, 1};  // F2-C3-A3: a tenth, beyond the medium hand
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const Motion m = planMotion(p, fingers, kb, hand);
+  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  EXPECT_LT(r.notesAccurate, r.notes);
+  EXPECT_FALSE(m.notesOfConcern.empty());
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+}
+
+// Before a leap the hand leaves the held note early enough to travel at a comfortable speed,
+// instead of flying across the keyboard in the last few milliseconds.
+TEST(Motion, TheHandSetsOffBeforeALeap) {
+  Piece p;
+  p.notes = {note(48, Hand::Right, 0.5, 1.0), note(84, Hand::Right, 1.0, 1.5), note(48, Hand::Right, 1.5, 2.0)};
+  const std::vector<int> fingers = {1, 5, 1};
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  MotionConfig late;
+  late.leapComfortMmPerSec = 0.0;  // only handLeavesSec
+  const MotionCheckReport eager = checkMotion(p, fingers, kb, hand, planMotion(p, fingers, kb, hand));
+  const MotionCheckReport rushed = checkMotion(p, fingers, kb, hand, planMotion(p, fingers, kb, hand, late));
+  EXPECT_EQ(eager.notesAccurate, eager.notes);
+  // The leap is 490 mm: at 1.5 m/s it takes a third of a second, half of each note at most.
+  EXPECT_LT(eager.peakSpeedRightMps, 0.5 * rushed.peakSpeedRightMps);
+  EXPECT_LT(eager.peakSpeedRightMps, 4.0);
+  EXPECT_EQ(eager.accidentalPresses, 0) << (eager.accidentalExamples.empty() ? "" : eager.accidentalExamples[0]);
+}
+
 }  // namespace
 }  // namespace kenban
