@@ -1,17 +1,20 @@
 // Sections: following posture; wrist trajectories; finger strokes (keyframes); frames.
 //
 // Choices beyond the seed (which leaves them open):
-// - Wrist height is constant per hand: the lowest pad of any following or reference posture
-//   stays clearanceMm above the black-key tops, so fingers that are not playing never touch a
-//   key; striking fingers reach down by flexing. Yaw and pitch stay 0; the hand rolls toward
-//   the thumb by thumbRollDeg while the thumb plays, ramped in and out over the stroke times.
+// - Wrist height follows the notes: at each onset as high as the striking fingers reach from
+//   (less reachMarginMm), and high enough that the following pads clear the keys, within
+//   heightGiveMm. Pitch stays 0; yaw turns only for wide chords; the hand rolls toward the thumb
+//   by thumbRollDeg while the thumb plays, ramped in and out over the stroke times.
 // - A stroke has the seed's four keyframes (start moving, pressed at the onset, pressed at the
 //   offset, back in the following posture) and two more inside it: over the key at strikeLiftMm
 //   shortly before the onset and shortly after the offset, so that the pad goes down onto its own
-//   key and comes up from it vertically instead of sweeping across neighbours.
+//   key and comes up from it vertically instead of sweeping across neighbours; held keys get hold
+//   keyframes as the wrist moves.
 // - Interpolation: each finger's joints are its following posture plus an offset; the offset is 0
 //   at the stroke's first and last keyframes and is interpolated by cubic Hermite segments with
 //   zero slope at every keyframe, so every joint is C1 in time.
+// - Last, clearFreeFingers moves each finger that is not holding a key down by the least amount
+//   that clears it of other keys and fingers; those corrections are eased in time (C1).
 #include "motion/motion.h"
 
 #include <algorithm>
@@ -81,9 +84,15 @@ struct WristPath {
   double rampSec = 0.1;
   double thumbRollDeg = 0.0;
 
+  double longestSpan = 0.0;  // of thumbSpans: how far back a span that still covers t can start
+
   double roll(double t) const {
     double r = 0.0;
-    for (const auto& [a, b] : thumbSpans) {  // spans are sorted; few overlap a given time
+    // Spans are sorted by start; only those starting within the longest span before t can cover it.
+    auto it = std::lower_bound(thumbSpans.begin(), thumbSpans.end(), t - rampSec - longestSpan - rampSec,
+                               [](const std::pair<double, double>& s, double x) { return s.first < x; });
+    for (; it != thumbSpans.end(); ++it) {
+      const auto& [a, b] = *it;
       if (a - rampSec > t) break;
       if (b + rampSec < t) continue;
       const double w = t < a ? ease((t - (a - rampSec)) / rampSec)
@@ -314,10 +323,22 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
       const int k = keyUnder(kb, pad.x, pad.y);
       if (k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k)) return false;
     }
+    // A sphere around each finger first: most pairs of a hand are far apart.
+    std::array<glm::dvec3, kFingers> centre;
+    std::array<double, kFingers> radius{};
+    for (int f = 0; f < kFingers; ++f) {
+      const FingerGeometry& fg = g.fingers[f];
+      centre[f] = 0.5 * (fg.jointMm[0] + fg.jointMm[3]);
+      double r2 = 0.0;
+      for (const glm::dvec3& j : fg.jointMm) r2 = std::max(r2, glm::dot(j - centre[f], j - centre[f]));
+      radius[f] = std::sqrt(r2) + std::max({fg.radiusMm[0], fg.radiusMm[1], fg.radiusMm[2]});
+    }
     for (int a = 0; a < kFingers; ++a) {
       for (int b = a + 1; b < kFingers; ++b) {
         if (pinned[a] && pinned[b]) continue;
-        if (capsuleGap(g.fingers[a], g.fingers[b], kGapMm) < kGapMm) return false;
+        const double reach = radius[a] + radius[b] + kGapMm;
+        if (glm::dot(centre[a] - centre[b], centre[a] - centre[b]) > reach * reach) continue;
+        if (capsuleGap(g.fingers[a], g.fingers[b]) < kGapMm) return false;
       }
     }
     return true;
@@ -500,6 +521,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     if (fing[i] == 1) w.thumbSpans.push_back({piece.notes[i].onsetSec, piece.notes[i].offsetSec});
   }
   std::sort(w.thumbSpans.begin(), w.thumbSpans.end());
+  for (const auto& [a, b] : w.thumbSpans) w.longestSpan = std::max(w.longestSpan, b - a);
 
   // Front-back, strike points, then lateral, then height.
   std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, cfg.depth, padForward);
