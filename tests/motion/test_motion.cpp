@@ -257,6 +257,20 @@ Note note(int pitch, Hand hand, double on, double off) {
   return n;
 }
 
+// Motion planned with the given fingers, and its check.
+struct Fingered {
+  Motion m;
+  MotionCheckReport r;
+};
+Fingered planFingered(const Piece& p, const std::vector<int>& fingers, const MotionConfig& cfg = {}) {
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  Fingered out;
+  out.m = planMotion(p, fingers, kb, hand, cfg);
+  out.r = checkMotion(p, fingers, kb, hand, out.m);
+  return out;
+}
+
 // A dyad held long (ring on F5, little finger on Ab5, the little finger stretched onto the black
 // key's front) keeps both keys down to its release: the wrist stays near where it struck instead
 // of drifting toward the next notes' depth, which would pull the little finger off its key.
@@ -265,10 +279,7 @@ TEST(Motion, AHeldDyadKeepsItsKeysDown) {
   p.notes = {note(77, Hand::Right, 0.5, 2.3), note(80, Hand::Right, 0.5, 2.3),
              note(73, Hand::Right, 2.3, 3.5), note(77, Hand::Right, 2.3, 3.5)};
   const std::vector<int> fingers = {4, 5, 2, 4};
-  const Keyboard kb;
-  const HandModel& hand = defaultHandModel();
-  const Motion m = planMotion(p, fingers, kb, hand);
-  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  const auto [m, r] = planFingered(p, fingers);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
   // Down (half the travel, as the frame F1 counts a key) from the onset to the release.
   const int want = static_cast<int>((2.3 - 0.5) * m.fps) - 3;
@@ -285,17 +296,15 @@ TEST(Motion, AKeyStruckAgainIsLetGoFirst) {
   Piece p;
   p.notes = {note(76, Hand::Right, 0.5, 1.3), note(76, Hand::Right, 1.0, 1.5), note(74, Hand::Right, 1.5, 2.0)};
   const std::vector<int> fingers = {2, 4, 2};  // not neighbours: only the re-strike rule applies
-  const Keyboard kb;
-  const HandModel& hand = defaultHandModel();
-  const Motion m = planMotion(p, fingers, kb, hand);
-  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  const auto [m, r] = planFingered(p, fingers);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
   EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  const HandModel& h = hand;
+  const Keyboard kb;
+  const HandModel& h = defaultHandModel();
   int both = 0;
   for (const auto& frame : m.right.frames) {
     const HandPose pose = HandPose::fromParams(frame);
-    const glm::dvec3 a = padPosition(h, Hand::Right, pose, 1), b = padPosition(h, Hand::Right, pose, 2);
+    const glm::dvec3 a = padPosition(h, Hand::Right, pose, 1), b = padPosition(h, Hand::Right, pose, 3);
     const KeyGeometry& k = kb.key(76);
     if (keyUnder(kb, a.x, a.y) == 76 && a.z < k.topZMm && keyUnder(kb, b.x, b.y) == 76 && b.z < k.topZMm) ++both;
   }
@@ -314,10 +323,7 @@ TEST(Motion, LegatoIntoANeighbourLetsGoBeforeTheyTouch) {
   for (std::size_t i = 0; i < pitches.size(); ++i) {
     p.notes.push_back(note(pitches[i], Hand::Left, 0.5 + 0.107 * i, 0.5 + 0.107 * i + 0.124));
   }
-  const Keyboard kb;
-  const HandModel& hand = defaultHandModel();
-  const Motion m = planMotion(p, fingers, kb, hand);
-  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  const auto [m, r] = planFingered(p, fingers);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
   EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
@@ -329,10 +335,7 @@ TEST(Motion, AKeyOutOfReachIsReportedAndNoOtherKeyPressed) {
   Piece p;
   p.notes = {note(41, Hand::Left, 0.5, 1.5), note(48, Hand::Left, 0.5, 1.5), note(57, Hand::Left, 0.5, 1.5)};
   const std::vector<int> fingers = {5, 3, 1};  // F2-C3-A3: a tenth, beyond the medium hand
-  const Keyboard kb;
-  const HandModel& hand = defaultHandModel();
-  const Motion m = planMotion(p, fingers, kb, hand);
-  const MotionCheckReport r = checkMotion(p, fingers, kb, hand, m);
+  const auto [m, r] = planFingered(p, fingers);
   EXPECT_LT(r.notesAccurate, r.notes);
   EXPECT_FALSE(m.notesOfConcern.empty());
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
@@ -344,12 +347,10 @@ TEST(Motion, TheHandSetsOffBeforeALeap) {
   Piece p;
   p.notes = {note(48, Hand::Right, 0.5, 1.0), note(84, Hand::Right, 1.0, 1.5), note(48, Hand::Right, 1.5, 2.0)};
   const std::vector<int> fingers = {1, 5, 1};
-  const Keyboard kb;
-  const HandModel& hand = defaultHandModel();
   MotionConfig late;
   late.leapComfortMmPerSec = 0.0;  // only handLeavesSec
-  const MotionCheckReport eager = checkMotion(p, fingers, kb, hand, planMotion(p, fingers, kb, hand));
-  const MotionCheckReport rushed = checkMotion(p, fingers, kb, hand, planMotion(p, fingers, kb, hand, late));
+  const MotionCheckReport eager = planFingered(p, fingers).r;
+  const MotionCheckReport rushed = planFingered(p, fingers, late).r;
   EXPECT_EQ(eager.notesAccurate, eager.notes);
   // The leap is 490 mm: at 1.5 m/s it takes a third of a second, half of each note at most.
   EXPECT_LT(eager.peakSpeedRightMps, 0.5 * rushed.peakSpeedRightMps);
