@@ -59,7 +59,7 @@ struct MotionConfig {
   // While a chord is held, the wrist keeps within this of where each pad struck (front-back).
   double holdSlackMm = 4.0;
   // Long notes: the striking finger's posture is solved again this often while the key is held
-  // and the hand moves.
+  // and the hand moves (checked every 10 ms, or every 4 ms and more where the wrist moves fast).
   double holdStepSec = 0.05;
   double holdMoveMm = 2.0;
   // The hand may leave a held note's range this long before the note's release.
@@ -93,6 +93,7 @@ struct MotionConfig {
   // out over this time on either side of the contact.
   double clearEaseSec = 0.03;
   // ... and fade out over this time before a finger's key goes down (and in after it is up).
+  // (and longer for a large correction: no joint fades faster than clearFadeDegPerSec).
   double clearFadeSec = 0.006;
   double clearFadeDegPerSec = 2500.0;
   DepthModel depth;
