@@ -156,21 +156,28 @@ std::string describe(const Piece& piece, int n) {
 // The smallest distance between the capsules of two fingers (negative where they overlap).
 // Segment pairs whose bounding spheres are more than `beyondMm` apart are not measured (the
 // result is then only known to exceed beyondMm).
+// A sphere around a whole finger (its capsules inside): the cheap first test of a pair.
+struct FingerSphere {
+  glm::dvec3 centre;
+  double radius;
+};
+FingerSphere fingerSphere(const FingerGeometry& g) {
+  const glm::dvec3 c = 0.5 * (g.jointMm[0] + g.jointMm[3]);
+  double r2 = 0.0;
+  for (const glm::dvec3& j : g.jointMm) r2 = std::max(r2, glm::dot(j - c, j - c));
+  return {c, std::sqrt(r2) + std::max({g.radiusMm[0], g.radiusMm[1], g.radiusMm[2]})};
+}
+// Whether two fingers' spheres are more than `beyondMm` apart (their capsules then are too).
+bool apart(const FingerSphere& a, const FingerSphere& b, double beyondMm) {
+  const double reach = a.radius + b.radius + beyondMm;
+  return glm::dot(a.centre - b.centre, a.centre - b.centre) > reach * reach;
+}
+
 double capsuleGap(const FingerGeometry& a, const FingerGeometry& b,
                   double beyondMm = std::numeric_limits<double>::infinity()) {
   double gap = std::numeric_limits<double>::infinity();
-  if (beyondMm < gap) {
-    // Whole fingers first: a sphere around each (most pairs of a hand are far apart).
-    auto sphere = [](const FingerGeometry& g, glm::dvec3& c) {
-      c = 0.5 * (g.jointMm[0] + g.jointMm[3]);
-      double r2 = 0.0;
-      for (const glm::dvec3& j : g.jointMm) r2 = std::max(r2, glm::dot(j - c, j - c));
-      return std::sqrt(r2) + std::max({g.radiusMm[0], g.radiusMm[1], g.radiusMm[2]});
-    };
-    glm::dvec3 ca, cb;
-    const double reach = sphere(a, ca) + sphere(b, cb) + beyondMm;
-    if (glm::dot(ca - cb, ca - cb) > reach * reach) return gap;
-  }
+  // Whole fingers first: most pairs of a hand are far apart.
+  if (beyondMm < gap && apart(fingerSphere(a), fingerSphere(b), beyondMm)) return gap;
   for (int sa = 0; sa < 3; ++sa) {
     const glm::dvec3 ca = 0.5 * (a.jointMm[sa] + a.jointMm[sa + 1]);
     const double ra = 0.5 * glm::length(a.jointMm[sa + 1] - a.jointMm[sa]) + a.radiusMm[sa];
@@ -286,6 +293,51 @@ float roomShare(const HandModel& hand, int f, int j, double from, double to) {
   return room > 1e-9 ? static_cast<float>(std::clamp(d / room, -1.0, 1.0)) : 0.0f;
 }
 
+// A frame's corrections of the free fingers: each joint's roomShare.
+using Corr = std::array<std::array<float, kJoints>, kFingers>;
+
+// The corrections that take pose `from` to pose `to`; false where there are none.
+bool correctionOf(const HandModel& hand, const HandPose& from, const HandPose& to, Corr& c) {
+  bool any = false;
+  for (int f = 0; f < kFingers; ++f) {
+    for (int j = 0; j < kJoints; ++j) {
+      c[f][j] = roomShare(hand, f, j, from.jointDeg[f][j], to.jointDeg[f][j]);
+      any = any || c[f][j] != 0.0f;
+    }
+  }
+  return any;
+}
+
+// Corrections eased in time, frame by frame: each joint's correction widened to its largest
+// over +-rad frames (keeping its sign), then averaged over the same span. The result is at least
+// what every frame asked for, begins before a contact and ends after it, and is C1 in time.
+std::vector<Corr> easeInTime(const std::vector<Corr>& corr, long rad) {
+  const long n = static_cast<long>(corr.size());
+  std::vector<Corr> eased(corr.size(), Corr{});
+  std::vector<float> wide(corr.size());
+  for (int f = 0; f < kFingers; ++f) {
+    for (int j = 0; j < kJoints; ++j) {
+      bool any = false;
+      for (long i = 0; i < n && !any; ++i) any = corr[i][f][j] != 0.0f;
+      if (!any) continue;
+      for (long i = 0; i < n; ++i) {
+        float best = 0.0f;
+        for (long k = std::max(0L, i - rad); k <= std::min(n - 1, i + rad); ++k) {
+          if (std::abs(corr[k][f][j]) > std::abs(best)) best = corr[k][f][j];
+        }
+        wide[i] = best;
+      }
+      double sum = 0.0;
+      for (long k = -rad; k <= rad; ++k) sum += wide[std::clamp(k, 0L, n - 1)];
+      for (long i = 0; i < n; ++i) {
+        eased[i][f][j] = static_cast<float>(sum / static_cast<double>(2 * rad + 1));
+        sum += wide[std::min(i + rad + 1, n - 1)] - wide[std::max(i - rad, 0L)];
+      }
+    }
+  }
+  return eased;
+}
+
 struct OwnKey {
   double t0, t1;
   int pitch;
@@ -302,42 +354,38 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
                       const std::array<bool, kFingers>& pinned, const std::array<float, kFingers>& freedom,
                       const Own& own, const HandGeometry* known = nullptr) {
   constexpr double kGapMm = 0.3, kAboveMm = 0.3;
+  const double highest = kb.config().blackHeightMm + kAboveMm;
+  // Whether finger f's pad is below the top of a key it is not playing.
+  auto lowOnOther = [&](const HandGeometry& g, int f) {
+    const glm::dvec3& pad = g.fingers[f].padMm;
+    if (pad.z >= highest) return false;
+    const int k = keyUnder(kb, pad.x, pad.y);
+    return k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k);
+  };
   // The first trouble of finger f in geometry g: -1 none, 5 its pad is low over a key, else the
   // finger it touches.
   auto trouble = [&](const HandGeometry& g, int f) {
-    const glm::dvec3& pad = g.fingers[f].padMm;
-    const int k = keyUnder(kb, pad.x, pad.y);
-    if (k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k)) return kFingers;
+    if (lowOnOther(g, f)) return kFingers;
     for (int o = 0; o < kFingers; ++o) {
       if (o != f && capsuleGap(g.fingers[f], g.fingers[o], kGapMm) < kGapMm) return o;
     }
     return -1;
   };
+  // A finger whose key is down but whose pad is on another key (the hand moving under it between
+  // keyframes) is not holding its key: it lifts off the other one like a free finger.
+  HandGeometry g = known ? *known : forwardKinematics(hand, side, p);
+  std::array<bool, kFingers> holding = pinned;
+  for (int f = 0; f < kFingers; ++f) holding[f] = holding[f] && !lowOnOther(g, f);
   // Most frames have no trouble at all: each pair is measured once to tell.
-  auto allClear = [&](const HandGeometry& g, const std::array<bool, kFingers>& pinned) {
-    const double highest = kb.config().blackHeightMm + kAboveMm;
+  auto allClear = [&]() {
     for (int f = 0; f < kFingers; ++f) {
-      if (pinned[f]) continue;
-      const glm::dvec3& pad = g.fingers[f].padMm;
-      if (pad.z >= highest) continue;
-      const int k = keyUnder(kb, pad.x, pad.y);
-      if (k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k)) return false;
+      if (!holding[f] && lowOnOther(g, f)) return false;
     }
-    // A sphere around each finger first: most pairs of a hand are far apart.
-    std::array<glm::dvec3, kFingers> centre;
-    std::array<double, kFingers> radius{};
-    for (int f = 0; f < kFingers; ++f) {
-      const FingerGeometry& fg = g.fingers[f];
-      centre[f] = 0.5 * (fg.jointMm[0] + fg.jointMm[3]);
-      double r2 = 0.0;
-      for (const glm::dvec3& j : fg.jointMm) r2 = std::max(r2, glm::dot(j - centre[f], j - centre[f]));
-      radius[f] = std::sqrt(r2) + std::max({fg.radiusMm[0], fg.radiusMm[1], fg.radiusMm[2]});
-    }
+    std::array<FingerSphere, kFingers> sphere;
+    for (int f = 0; f < kFingers; ++f) sphere[f] = fingerSphere(g.fingers[f]);
     for (int a = 0; a < kFingers; ++a) {
       for (int b = a + 1; b < kFingers; ++b) {
-        if (pinned[a] && pinned[b]) continue;
-        const double reach = radius[a] + radius[b] + kGapMm;
-        if (glm::dot(centre[a] - centre[b], centre[a] - centre[b]) > reach * reach) continue;
+        if ((holding[a] && holding[b]) || apart(sphere[a], sphere[b], kGapMm)) continue;
         if (capsuleGap(g.fingers[a], g.fingers[b]) < kGapMm) return false;
       }
     }
@@ -350,26 +398,15 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
   std::array<int, kFingers> order{1, 2, 3, 4, 0};
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return freedom[a] > freedom[b]; });
   bool yield = true;
-  HandGeometry g = known ? *known : forwardKinematics(hand, side, p);
-  // A finger whose key is down but whose pad is on another key (the hand moving under it between
-  // keyframes) is not holding its key: it lifts off the other one like a free finger.
-  std::array<bool, kFingers> pinnedOk = pinned;
-  for (int f = 0; f < kFingers; ++f) {
-    if (!pinned[f]) continue;
-    const glm::dvec3& pad = g.fingers[f].padMm;
-    const int k = keyUnder(kb, pad.x, pad.y);
-    if (k >= 0 && pad.z < kb.key(k).topZMm + kAboveMm && !own(f, k)) pinnedOk[f] = false;
-  }
-  const std::array<bool, kFingers>& pinnedNow = pinnedOk;
-  if (allClear(g, pinnedNow)) return;
+  if (allClear()) return;
   for (int round = 0; round < 8; ++round) {
     bool moved = false, left = false;
     for (int f : order) {
-      if (pinnedNow[f]) continue;
+      if (holding[f]) continue;
       const int o = trouble(g, f);
       if (o < 0) continue;
       left = true;
-      if (yield && o < kFingers && !pinnedNow[o] && freedom[o] > freedom[f] + 1e-6f) continue;
+      if (yield && o < kFingers && !holding[o] && freedom[o] > freedom[f] + 1e-6f) continue;
       // Movements (joint changes at full length), in the order tried.
       std::array<std::array<double, kJoints>, 5> moves{};
       int count = 0;
@@ -698,6 +735,12 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     }
   }
 
+  // Where note i's pad presses its key: its strike point, pressFraction of the travel down.
+  auto pressedTarget = [&](int i) {
+    const KeyGeometry& k = kb.key(piece.notes[i].pitch);
+    return glm::dvec3(sp[i].xMm, sp[i].yMm, k.topZMm - cfg.pressFraction * k.travelMm);
+  };
+
   // Height: low enough that each striking finger reaches its pressed key from where the wrist
   // stands at the onset (the highest such wrist, found by bisection on the inverse kinematics),
   // and high enough that the following pads clear the key tops under them (the black tops where
@@ -710,7 +753,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const Note& n = piece.notes[i];
       const int f = fing[i] - 1;
       const KeyGeometry& key = kb.key(n.pitch);
-      const glm::dvec3 target(sp[i].xMm, sp[i].yMm, key.topZMm - cfg.pressFraction * key.travelMm);
+      const glm::dvec3 target = pressedTarget(i);
       HandPose p;
       p.rootMm = glm::dvec3(w.x.value(n.onsetSec), w.y.value(n.onsetSec), 0.0);
       p.rollDeg = -w.roll(n.onsetSec);
@@ -786,10 +829,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       return piece.notes[a].onsetSec < piece.notes[b].onsetSec;
     });
   }
-  auto pressedTarget = [&](int i) {
-    const KeyGeometry& k = kb.key(piece.notes[i].pitch);
-    return glm::dvec3(sp[i].xMm, sp[i].yMm, k.topZMm - cfg.pressFraction * k.travelMm);
-  };
   for (int f = 0; f < kFingers; ++f) {
     std::vector<int>& list = byFinger[f];
     double freeFrom = -std::numeric_limits<double>::infinity();
@@ -845,7 +884,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         for (int j = 0; j < kJoints; ++j) kf.offset[j] = ik.jointDeg[j] - p.jointDeg[f][j];
         return kf;
       };
-      glm::dvec3 pressed(sp[i].xMm, sp[i].yMm, key.topZMm - cfg.pressFraction * key.travelMm);
+      glm::dvec3 pressed = pressedTarget(i);
       // A strike point out of reach from where the hand is: another point of the key that the
       // finger reaches, pressed at least strikePressFraction; else the note is struck as well as
       // it can be (the check reports it) and let go at once rather than held in a wrong place.
@@ -1032,7 +1071,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   std::array<std::size_t, kFingers> cursor{};
   // Per frame: the corrections clearFreeFingers asks for (joint changes of the free fingers),
   // how free each finger is, and which are holding a key down (see the pass after the loop).
-  using Corr = std::array<std::array<float, kJoints>, kFingers>;
   std::vector<std::pair<std::size_t, Corr>> corrs;  // the frames that ask for one, in order
   std::vector<std::array<float, kFingers>> freeAt(nf), gapAt(nf);  // gap: to the finger's key going down
   std::vector<std::array<bool, kFingers>> pinnedAt(nf);
@@ -1193,22 +1231,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       HandPose q = p;
       clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, lastGValid ? &lastG : nullptr);
       Corr c{};
-      bool any = false;
-      for (int f = 0; f < kFingers; ++f) {
-        for (int j = 0; j < kJoints; ++j) {
-          c[f][j] = roomShare(hand, f, j, p.jointDeg[f][j], q.jointDeg[f][j]);
-          any = any || c[f][j] != 0.0f;
-        }
-      }
-      if (any) corrs.push_back({fi, c});
+      if (correctionOf(hand, p, q, c)) corrs.push_back({fi, c});
       pinnedAt[fi] = pinned;
     }
     hm.frames[fi] = p.toParams();
   }
-  // The corrections, eased in time: each joint's correction is widened to its largest over
-  // +-clearEaseSec (keeping its sign), then averaged over the same span, so that it is at least
-  // what every frame asked for, begins before the contact and ends after it, and is C1 in time.
-  // It fades out as the finger's key goes down. Corrections can make new contacts (a finger
+  // The corrections, eased in time over +-clearEaseSec (easeInTime); each fades out as the
+  // finger's key goes down. Corrections can make new contacts (a finger
   // turned aside meets the next one), so the frames they changed are looked at again, twice.
   // Contacts left after that are those of fingers that press or release their keys against each
   // other: clearing them at once would put a jump in the motion, and the check reports them.
@@ -1224,33 +1253,12 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     const long a = std::max(0L, static_cast<long>(corrs[ci].first) - margin);
     const long b = std::min(static_cast<long>(nf) - 1, static_cast<long>(corrs[cj].first) + margin);
     const long n = b - a + 1;
-    std::vector<Corr> corr(n, Corr{}), eased(n);
-    std::vector<float> wide(n);
+    std::vector<Corr> corr(n, Corr{});
     for (std::size_t k = ci; k <= cj; ++k) corr[static_cast<long>(corrs[k].first) - a] = corrs[k].second;
     ci = cj + 1;
     bool anyCorr = true;
     for (int round = 0; round < kRounds && anyCorr; ++round) {
-      std::fill(eased.begin(), eased.end(), Corr{});
-      for (int f = 0; f < kFingers; ++f) {
-        for (int j = 0; j < kJoints; ++j) {
-          bool any = false;
-          for (long i = 0; i < n && !any; ++i) any = corr[i][f][j] != 0.0f;
-          if (!any) continue;
-          for (long i = 0; i < n; ++i) {
-            float best = 0.0f;
-            for (long k = std::max(0L, i - rad); k <= std::min(n - 1, i + rad); ++k) {
-              if (std::abs(corr[k][f][j]) > std::abs(best)) best = corr[k][f][j];
-            }
-            wide[i] = best;
-          }
-          double sum = 0.0;
-          for (long k = -rad; k <= rad; ++k) sum += wide[std::clamp(k, 0L, n - 1)];
-          for (long i = 0; i < n; ++i) {
-            eased[i][f][j] = static_cast<float>(sum / static_cast<double>(2 * rad + 1));
-            sum += wide[std::min(i + rad + 1, n - 1)] - wide[std::max(i - rad, 0L)];
-          }
-        }
-      }
+      const std::vector<Corr> eased = easeInTime(corr, rad);
       anyCorr = false;
       for (long i = 0; i < n; ++i) {
         const std::size_t fi = static_cast<std::size_t>(a + i);
@@ -1280,12 +1288,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         auto own = [&](int f, int key) { return ownAt(f, key, t); };
         HandPose q = p;
         clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
-        for (int f = 0; f < kFingers; ++f) {
-          for (int j = 0; j < kJoints; ++j) {
-            corr[i][f][j] = roomShare(hand, f, j, p.jointDeg[f][j], q.jointDeg[f][j]);
-            anyCorr = anyCorr || corr[i][f][j] != 0.0f;
-          }
-        }
+        anyCorr = correctionOf(hand, p, q, corr[i]) || anyCorr;
       }
     }
   }

@@ -141,31 +141,53 @@ std::string demoShot(const fs::path& png, const std::string& size, double at = 3
          size;
 }
 
+// Runs the window with `args`, which write a screenshot to `png`, and reads it back into `img`:
+// the run succeeds and the image has the size asked for. Call with ASSERT_NO_FATAL_FAILURE.
+void shoot(Sandbox& box, const std::string& args, const fs::path& png, int w, int h, render::Image& img,
+           std::string* out = nullptr) {
+  CliRun r = box.run(args);
+  ASSERT_EQ(r.status, 0) << r.out;
+  if (out) *out = r.out;
+  std::optional<render::Image> read = readPng(png);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->width, w);
+  EXPECT_EQ(read->height, h);
+  img = std::move(*read);
+}
+
+// A command line refused as bad input: what it ran, the option its message must name, and the
+// problem it must say.
+struct BadInput {
+  std::string args, option, problem;
+};
+
+// The run exits with status 2 and a message that names the option and the problem, not an
+// internal error.
+void expectRefused(Sandbox& box, const BadInput& c) {
+  CliRun r = box.run(c.args);
+  EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+  EXPECT_NE(r.out.find(c.option), std::string::npos) << c.args << "\n" << r.out;
+  EXPECT_NE(r.out.find(c.problem), std::string::npos) << c.args << "\n" << r.out;
+  EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+}
+
 // --- the window ----------------------------------------------------------------------------------
 
 TEST(WindowCli, DemoScreenshotLightsCorrectKeysGreenAndTheStartScreenNone) {
   KENBAN_REQUIRE_DISPLAY(xvfb);
   Sandbox box;
   const fs::path demo = box.dir / "demo.png", start = box.dir / "start.png";
-  CliRun r = box.run(demoShot(demo, "1280x720"));
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("screenshot"), std::string::npos) << r.out;
-  std::optional<render::Image> d = readPng(demo);
-  ASSERT_TRUE(d);
-  EXPECT_EQ(d->width, 1280);
-  EXPECT_EQ(d->height, 720);
-  const int demoGreen = greenPixelsInLowerHalf(*d);
+  render::Image d, st;
+  std::string out;
+  ASSERT_NO_FATAL_FAILURE(shoot(box, demoShot(demo, "1280x720"), demo, 1280, 720, d, &out));
+  EXPECT_NE(out.find("screenshot"), std::string::npos) << out;
+  const int demoGreen = greenPixelsInLowerHalf(d);
   EXPECT_GE(demoGreen, 200) << "the Demo at 3 s should show keys lit as correct";
 
-  CliRun s = box.run("--screenshot " + quote(start) + " --at 0.5 --size 1280x720");
-  ASSERT_EQ(s.status, 0) << s.out;
-  std::optional<render::Image> st = readPng(start);
-  ASSERT_TRUE(st);
-  EXPECT_EQ(st->width, 1280);
-  EXPECT_EQ(st->height, 720);
-  EXPECT_EQ(greenPixelsInLowerHalf(*st), 0) << "nothing is played on the Start screen";
+  ASSERT_NO_FATAL_FAILURE(shoot(box, "--screenshot " + quote(start) + " --at 0.5 --size 1280x720", start, 1280, 720, st));
+  EXPECT_EQ(greenPixelsInLowerHalf(st), 0) << "nothing is played on the Start screen";
   // The two screens are different pictures, not two blank frames.
-  EXPECT_GT(render::differingShare(*d, *st, 8), 0.05);
+  EXPECT_GT(render::differingShare(d, st, 8), 0.05);
 }
 
 // The frame is read back at the framebuffer's size, which must be the size asked for (and the
@@ -174,13 +196,9 @@ TEST(WindowCli, ScreenshotHasTheSizeAskedFor) {
   KENBAN_REQUIRE_DISPLAY(xvfb);
   Sandbox box;
   const fs::path png = box.dir / "small.png";
-  CliRun r = box.run(demoShot(png, "800x600") + " --hidden");
-  ASSERT_EQ(r.status, 0) << r.out;
-  std::optional<render::Image> img = readPng(png);
-  ASSERT_TRUE(img);
-  EXPECT_EQ(img->width, 800);
-  EXPECT_EQ(img->height, 600);
-  EXPECT_GE(greenPixelsInLowerHalf(*img), 40) << "the keyboard is drawn at this size too";
+  render::Image img;
+  ASSERT_NO_FATAL_FAILURE(shoot(box, demoShot(png, "800x600") + " --hidden", png, 800, 600, img));
+  EXPECT_GE(greenPixelsInLowerHalf(img), 40) << "the keyboard is drawn at this size too";
   EXPECT_EQ(listing(box.dir), std::vector<std::string>{"small.png"});
 }
 
@@ -235,10 +253,7 @@ TEST(WindowCli, BadInputGetsStatus2AndWritesNothing) {
   Sandbox box;
   const fs::path png = box.dir / "x.png";
   const std::string shot = " --screenshot " + quote(png) + " --at 0.1";
-  struct Case {
-    std::string args, option, problem;
-  };
-  const Case cases[] = {
+  const BadInput cases[] = {
       {"--size 10x10" + shot, "--size", "10x10"},
       {"--size abc" + shot, "--size", "abc"},
       {"--mode nonsense" + shot, "--mode", "nonsense"},
@@ -246,12 +261,8 @@ TEST(WindowCli, BadInputGetsStatus2AndWritesNothing) {
       {"--screenshot /nonexistent-dir/x.png --at 0.1", "--screenshot", "does not exist"},
       {"--screenshot " + quote(png) + " --at -1", "--at", "-1"},
   };
-  for (const Case& c : cases) {
-    CliRun r = box.run(c.args);
-    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.option), std::string::npos) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.problem), std::string::npos) << c.args << "\n" << r.out;
-    EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+  for (const BadInput& c : cases) {
+    expectRefused(box, c);
     EXPECT_FALSE(fs::exists(png)) << c.args;
     EXPECT_TRUE(listing(box.dir).empty()) << c.args << ": " << joined(listing(box.dir));
     std::error_code ec;
@@ -338,10 +349,7 @@ TEST(RenderCli, BadInputGetsStatus2AndWritesNothing) {
   std::ofstream(full / "keep.txt") << "keep me\n";
   const fs::path frames = box.dir / "frames", mp4 = box.dir / "v.mp4";
   const std::string out = " --out " + quote(frames), video = " --video " + quote(mp4);
-  struct Case {
-    std::string args, option, problem;
-  };
-  const Case cases[] = {
+  const BadInput cases[] = {
       {"render --to 1", "--out", "--video"},
       {"render --to 1" + out + video, "--out", "--video"},
       {"render --to 1 --audio" + out, "--audio", "--video"},
@@ -355,12 +363,8 @@ TEST(RenderCli, BadInputGetsStatus2AndWritesNothing) {
       {"render --to 1 --replay " + quote(notMidi) + out, "--replay", notMidi.string()},
   };
   const std::vector<std::string> before = listing(box.dir);
-  for (const Case& c : cases) {
-    CliRun r = box.run(c.args);
-    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.option), std::string::npos) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.problem), std::string::npos) << c.args << "\n" << r.out;
-    EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+  for (const BadInput& c : cases) {
+    expectRefused(box, c);
     EXPECT_EQ(listing(box.dir), before) << c.args << ": " << joined(listing(box.dir));
     EXPECT_EQ(listing(full), std::vector<std::string>{"keep.txt"}) << c.args;
     EXPECT_EQ(test::readText(full / "keep.txt"), "keep me\n") << c.args;
