@@ -94,6 +94,16 @@ struct Digit {
   std::array<ArcThird, 3> arcThird{};
   int arcThirdCount = 0;
   std::array<ArcSecond, 2> arcSecond{};
+  // The solver's fixed grids, which do not depend on the target (set by setSolverGrids): the
+  // tied chain at s = i / kTiedCells, and cos and sin of the first segment's angle at the
+  // grid points of the reaching and the nearest-point searches over theta_1.
+  struct TiedAt {
+    double fu, fv, len2, dlen2;
+  };
+  static constexpr int kTiedCells = 16, kReachCells = 48, kNearestCells = 32;
+  std::array<TiedAt, kTiedCells + 1> tiedGrid{};
+  std::array<double, kReachCells + 1> reachCos{}, reachSin{};
+  std::array<double, kNearestCells + 1> nearestCos{}, nearestSin{};
 };
 
 struct Layout {
@@ -241,6 +251,8 @@ void placeDigits(Layout& L, const HandModel& m) {
   th.baseMm.y = std::clamp(wantY - thumbPad.y, 0.0, 0.25 * m.handLengthMm);
 }
 
+void setSolverGrids(Digit& d);  // with the solver, below
+
 Layout buildLayout(const HandModel& m) {
   Layout L;
   const double scale = m.handBreadthMm / kNominalBreadthMm;
@@ -292,6 +304,7 @@ Layout buildLayout(const HandModel& m) {
     fitRadii();
   }
   for (int f = 0; f < kFingers; ++f) setPadDirection(L.digit[f], m.refPostureDeg[f]);
+  for (Digit& d : L.digit) setSolverGrids(d);
   return L;
 }
 
@@ -322,7 +335,7 @@ const Layout& layoutFor(const HandModel& m) {
 
 // --- orientation ---
 // R = Rz(yaw) * Rx(pitch) * Ry(roll) with the signs of kinematics.h (right-hand hand frame).
-glm::dmat3 orientation(const HandPose& pose) {
+glm::dmat3 rotationOf(const HandPose& pose) {
   const double cy = std::cos(pose.yawDeg * kDeg), sy = std::sin(pose.yawDeg * kDeg);
   const double cp = std::cos(pose.pitchDeg * kDeg), sp = std::sin(pose.pitchDeg * kDeg);
   const double cr = std::cos(pose.rollDeg * kDeg), sr = std::sin(pose.rollDeg * kDeg);
@@ -331,6 +344,26 @@ glm::dmat3 orientation(const HandPose& pose) {
   const glm::dmat3 rx(glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(0.0, cp, -sp), glm::dvec3(0.0, sp, cp));
   const glm::dmat3 ry(glm::dvec3(cr, 0.0, -sr), glm::dvec3(0.0, 1.0, 0.0), glm::dvec3(sr, 0.0, cr));
   return rz * rx * ry;
+}
+
+// The last orientation computed on this thread: the solvers and the motion's checks pose the
+// fingers of one wrist placement many times in a row.
+glm::dmat3 orientation(const HandPose& pose) {
+  struct Last {
+    double yaw = 0.0, pitch = 0.0, roll = 0.0;
+    glm::dmat3 rot{1.0};
+  };
+  thread_local Last last;
+  // Compared bit for bit (-0 and 0, NaN): the same bits give the same matrix.
+  const double now[3] = {pose.yawDeg, pose.pitchDeg, pose.rollDeg};
+  const double was[3] = {last.yaw, last.pitch, last.roll};
+  if (std::memcmp(now, was, sizeof now) != 0) {
+    last.rot = rotationOf(pose);
+    last.yaw = pose.yawDeg;
+    last.pitch = pose.pitchDeg;
+    last.roll = pose.rollDeg;
+  }
+  return last.rot;
 }
 
 // Hand frame (right hand) to the keyboard frame; the left hand mirrors x about the wrist.
@@ -478,11 +511,20 @@ struct Rest {
   double u, v;
 };
 
-Rest restOf(const Digit& d, double U, double V, double t1) {
-  const double a1 = t1 - d.tiltRad;
-  const double c = std::cos(a1), s = std::sin(a1);
+// With c, s the cosine and sine of the first segment's angle t1 - tilt.
+Rest restOf(const Digit& d, double U, double V, double c, double s) {
   const double du = U - d.lenMm[0] * c, dv = V - d.lenMm[0] * s;
   return {c * du + s * dv, -s * du + c * dv};
+}
+
+Rest restOf(const Digit& d, double U, double V, double t1) {
+  const double a1 = t1 - d.tiltRad;
+  return restOf(d, U, V, std::cos(a1), std::sin(a1));
+}
+
+// The grid points of minimise1d over [lo, hi].
+inline double gridPoint(double lo, double hi, int cells, int i) {
+  return i == cells ? hi : lo + (hi - lo) / cells * i;
 }
 
 // Stage 2's closed form: with theta_1 given, the last two joints that reach; the lowest
@@ -550,15 +592,16 @@ double twoJointNearest(const Digit& d, const Rest& r, double& t2, double& t3) {
 
 // Minimises f over [lo, hi]: a grid, then the feasible part of the best grid point's two
 // neighbouring cells (bisection to where f becomes infinite), then golden-section search.
-template <class F>
-double minimise1d(F&& f, double lo, double hi, int cells, double& bestX) {
+// grid(i) is f at gridPoint(lo, hi, cells, i).
+template <class G, class F>
+double minimise1d(G&& grid, F&& f, double lo, double hi, int cells, double& bestX) {
   double bestV = kInf;
   bestX = lo;
   int bestI = -1;
   const double step = (hi - lo) / cells;
   for (int i = 0; i <= cells; ++i) {
-    const double x = i == cells ? hi : lo + step * i;
-    const double v = f(x);
+    const double x = gridPoint(lo, hi, cells, i);
+    const double v = grid(i);
     if (v < bestV) {
       bestV = v;
       bestX = x;
@@ -611,9 +654,7 @@ double minimise1d(F&& f, double lo, double hi, int cells, double& bestX) {
 
 // Stage 1: the tied postures. F(s) in the first segment's frame, its squared length and the
 // derivative of that in s.
-struct Tied {
-  double fu, fv, len2, dlen2;
-};
+using Tied = Digit::TiedAt;
 
 Tied tiedChain(const Digit& d, double s) {
   const double t2 = d.loRad[2] + s * (d.hiRad[2] - d.loRad[2]);
@@ -631,18 +672,34 @@ Tied tiedChain(const Digit& d, double s) {
   return t;
 }
 
+void setSolverGrids(Digit& d) {
+  for (int i = 0; i <= Digit::kTiedCells; ++i) {
+    d.tiedGrid[i] = tiedChain(d, i == 0 ? 0.0 : static_cast<double>(i) / Digit::kTiedCells);
+  }
+  for (int i = 0; i <= Digit::kReachCells; ++i) {
+    const double a1 = gridPoint(d.loRad[1], d.hiRad[1], Digit::kReachCells, i) - d.tiltRad;
+    d.reachCos[i] = std::cos(a1);
+    d.reachSin[i] = std::sin(a1);
+  }
+  for (int i = 0; i <= Digit::kNearestCells; ++i) {
+    const double a1 = gridPoint(d.loRad[1], d.hiRad[1], Digit::kNearestCells, i) - d.tiltRad;
+    d.nearestCos[i] = std::cos(a1);
+    d.nearestSin[i] = std::sin(a1);
+  }
+}
+
 bool solveTied(const Digit& d, double U, double V, double refS, double refN1,
                PlanarSolution& out) {
-  constexpr int kCells = 16;
+  constexpr int kCells = Digit::kTiedCells;
   const double target2 = U * U + V * V;
   const double mid1 = 0.5 * (d.loRad[1] + d.hiRad[1]);
   bool found = false;
   double bestDist = kInf;
   double sPrev = 0.0;
-  double gPrev = tiedChain(d, 0.0).len2 - target2;
+  double gPrev = d.tiedGrid[0].len2 - target2;
   for (int i = 1; i <= kCells; ++i) {
     const double sCur = static_cast<double>(i) / kCells;
-    const double gCur = tiedChain(d, sCur).len2 - target2;
+    const double gCur = d.tiedGrid[i].len2 - target2;
     if ((gPrev <= 0.0) != (gCur <= 0.0) || gPrev == 0.0) {
       // Safeguarded Newton inside the bracket [a, b] where g changes sign.
       double a = sPrev, b = sCur, ga = gPrev;
@@ -686,15 +743,31 @@ bool solveTied(const Digit& d, double U, double V, double refS, double refN1,
   return found;
 }
 
-PlanarSolution solvePlanar(const Digit& d, double U, double V, double refS, double refN1,
-                           bool nearestIfOut = true) {
+// What the solver is asked: the posture, or the nearest one where out of reach (Nearest); the
+// posture where reached, else nothing (IfReached); only whether it is reached (TestOnly).
+enum class Ask { Nearest, IfReached, TestOnly };
+
+PlanarSolution solvePlanar(const Digit& d, double U, double V, double refS, double refN1, Ask ask) {
   PlanarSolution sol;
   if (solveTied(d, U, V, refS, refN1, sol)) return sol;
 
-  constexpr int kCells = 48;
+  constexpr int kCells = Digit::kReachCells;
   double t2 = 0.0, t3 = 0.0, t1 = 0.0;
+  auto reachAt = [&](int i) {
+    return twoJointReach(d, restOf(d, U, V, d.reachCos[i], d.reachSin[i]), t2, t3);
+  };
+  if (ask == Ask::TestOnly) {
+    // The grid decides: minimise1d finds a posture exactly where a grid point reaches.
+    for (int i = 0; i <= kCells; ++i) {
+      if (reachAt(i) < kInf) {
+        sol.errorMm = 0.0;
+        return sol;
+      }
+    }
+    return sol;
+  }
   auto reach = [&](double x) { return twoJointReach(d, restOf(d, U, V, x), t2, t3); };
-  const double crit = minimise1d(reach, d.loRad[1], d.hiRad[1], kCells, t1);
+  const double crit = minimise1d(reachAt, reach, d.loRad[1], d.hiRad[1], kCells, t1);
   if (crit < kInf) {
     twoJointReach(d, restOf(d, U, V, t1), t2, t3);
     sol.t1 = t1;
@@ -704,13 +777,16 @@ PlanarSolution solvePlanar(const Digit& d, double U, double V, double refS, doub
     sol.errorMm = 0.0;
     return sol;
   }
-  if (!nearestIfOut) {
+  if (ask != Ask::Nearest) {
     sol.errorMm = kInf;
     return sol;
   }
-  constexpr int kNearestCells = 32;
+  constexpr int kNearestCells = Digit::kNearestCells;
+  auto nearestAt = [&](int i) {
+    return twoJointNearest(d, restOf(d, U, V, d.nearestCos[i], d.nearestSin[i]), t2, t3);
+  };
   auto nearest = [&](double x) { return twoJointNearest(d, restOf(d, U, V, x), t2, t3); };
-  sol.errorMm = minimise1d(nearest, d.loRad[1], d.hiRad[1], kNearestCells, t1);
+  sol.errorMm = minimise1d(nearestAt, nearest, d.loRad[1], d.hiRad[1], kNearestCells, t1);
   twoJointNearest(d, restOf(d, U, V, t1), t2, t3);
   sol.t1 = t1;
   sol.t2 = t2;
@@ -730,10 +806,12 @@ double clampAngle(double a, double lo, double hi) {
   return toLo <= toHi ? lo : hi;
 }
 
-// solveStrike, and with reachOnly the test alone: no search for the nearest posture where the
-// target is out of reach (that search is most of the cost of a miss).
+// solveStrike (Ask::Nearest); with IfReached no search for the nearest posture where the target
+// is out of reach (that search is most of the cost of a miss); with TestOnly only `reached`
+// is set.
 StrikeIk strike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
-                const glm::dvec3& targetMm, bool reachOnly) {
+                const glm::dvec3& targetMm, Ask ask) {
+  const bool reachOnly = ask != Ask::Nearest;
   assert(finger >= 0 && finger < kFingers);
   const Digit& d = layoutFor(hand).digit[finger];
   const Placement pl = placementOf(side, pose);
@@ -756,7 +834,7 @@ StrikeIk strike(const HandModel& hand, Hand side, const HandPose& pose, int fing
   auto across = [&](double yaw) { return q.x * std::cos(yaw) - q.y * std::sin(yaw); };
   auto tryYaw = [&](double yaw) {
     const double along = q.x * std::sin(yaw) + q.y * std::cos(yaw);
-    Candidate c{yaw, solvePlanar(d, along, -q.z, refS, refN1, !reachOnly), 0.0};
+    Candidate c{yaw, solvePlanar(d, along, -q.z, refS, refN1, ask), 0.0};
     c.errorMm = std::hypot(across(yaw), c.p.errorMm);
     return c;
   };
@@ -785,6 +863,11 @@ StrikeIk strike(const HandModel& hand, Hand side, const HandPose& pose, int fing
     out.errorMm = kInf;
     return out;
   }
+  if (ask == Ask::TestOnly) {
+    out.errorMm = best.errorMm;
+    out.reached = true;
+    return out;
+  }
 
   out.jointDeg[0] = d.spreadSign * (best.yaw - d.splayRad) / kDeg;
   out.jointDeg[1] = best.p.t1 / kDeg;
@@ -805,17 +888,17 @@ StrikeIk strike(const HandModel& hand, Hand side, const HandPose& pose, int fing
 
 StrikeIk solveStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
                      const glm::dvec3& targetMm) {
-  return strike(hand, side, pose, finger, targetMm, false);
+  return strike(hand, side, pose, finger, targetMm, Ask::Nearest);
 }
 
 StrikeIk solveStrikeIfReached(const HandModel& hand, Hand side, const HandPose& pose, int finger,
                               const glm::dvec3& targetMm) {
-  return strike(hand, side, pose, finger, targetMm, true);
+  return strike(hand, side, pose, finger, targetMm, Ask::IfReached);
 }
 
 bool reachesStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
                    const glm::dvec3& targetMm) {
-  return strike(hand, side, pose, finger, targetMm, true).reached;
+  return strike(hand, side, pose, finger, targetMm, Ask::TestOnly).reached;
 }
 
 double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,

@@ -173,27 +173,79 @@ bool apart(const FingerSphere& a, const FingerSphere& b, double beyondMm) {
   return glm::dot(a.centre - b.centre, a.centre - b.centre) > reach * reach;
 }
 
-double capsuleGap(const FingerGeometry& a, const FingerGeometry& b,
-                  double beyondMm = std::numeric_limits<double>::infinity()) {
+// A finger's bounding spheres: the whole finger's, and each capsule's (its centre, and half its
+// length plus its radius), for culling the pairs of a capsule test.
+struct FingerBounds {
+  FingerSphere whole;
+  std::array<glm::dvec3, 3> centre;
+  std::array<double, 3> reach;
+};
+FingerBounds boundsOf(const FingerGeometry& g) {
+  FingerBounds b;
+  b.whole = fingerSphere(g);
+  for (int s = 0; s < 3; ++s) {
+    b.centre[s] = 0.5 * (g.jointMm[s] + g.jointMm[s + 1]);
+    b.reach[s] = 0.5 * glm::length(g.jointMm[s + 1] - g.jointMm[s]) + g.radiusMm[s];
+  }
+  return b;
+}
+using HandBounds = std::array<FingerBounds, kFingers>;
+HandBounds boundsOf(const HandGeometry& g) {
+  HandBounds b;
+  for (int f = 0; f < kFingers; ++f) b[f] = boundsOf(g.fingers[f]);
+  return b;
+}
+
+// Whether capsules sa of a and sb of b are surely more than beyondMm apart.
+bool capsulesApart(const FingerBounds& a, int sa, const FingerBounds& b, int sb, double beyondMm) {
+  const double reach = a.reach[sa] + b.reach[sb] + beyondMm;
+  const glm::dvec3 dc = a.centre[sa] - b.centre[sb];
+  return glm::dot(dc, dc) > reach * reach;
+}
+
+double capsuleGap(const FingerGeometry& a, const FingerBounds& ba, const FingerGeometry& b,
+                  const FingerBounds& bb, double beyondMm) {
   double gap = std::numeric_limits<double>::infinity();
   // Whole fingers first: most pairs of a hand are far apart.
-  if (beyondMm < gap && apart(fingerSphere(a), fingerSphere(b), beyondMm)) return gap;
+  if (apart(ba.whole, bb.whole, beyondMm)) return gap;
   for (int sa = 0; sa < 3; ++sa) {
-    const glm::dvec3 ca = 0.5 * (a.jointMm[sa] + a.jointMm[sa + 1]);
-    const double ra = 0.5 * glm::length(a.jointMm[sa + 1] - a.jointMm[sa]) + a.radiusMm[sa];
     for (int sb = 0; sb < 3; ++sb) {
-      if (beyondMm < std::numeric_limits<double>::infinity()) {
-        const glm::dvec3 cb = 0.5 * (b.jointMm[sb] + b.jointMm[sb + 1]);
-        const double rb = 0.5 * glm::length(b.jointMm[sb + 1] - b.jointMm[sb]) + b.radiusMm[sb];
-        const double reach = ra + rb + beyondMm;
-        const glm::dvec3 dc = ca - cb;
-        if (glm::dot(dc, dc) > reach * reach) continue;
-      }
+      if (capsulesApart(ba, sa, bb, sb, beyondMm)) continue;
       const double d = segmentDistance(a.jointMm[sa], a.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
       gap = std::min(gap, d - a.radiusMm[sa] - b.radiusMm[sb]);
     }
   }
   return gap;
+}
+
+// The least capsule-to-capsule distance between two fingers; with beyondMm, infinity where it
+// is surely more than that.
+double capsuleGap(const FingerGeometry& a, const FingerGeometry& b,
+                  double beyondMm = std::numeric_limits<double>::infinity()) {
+  if (beyondMm < std::numeric_limits<double>::infinity()) return capsuleGap(a, boundsOf(a), b, boundsOf(b), beyondMm);
+  double gap = std::numeric_limits<double>::infinity();
+  for (int sa = 0; sa < 3; ++sa) {
+    for (int sb = 0; sb < 3; ++sb) {
+      const double d = segmentDistance(a.jointMm[sa], a.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
+      gap = std::min(gap, d - a.radiusMm[sa] - b.radiusMm[sb]);
+    }
+  }
+  return gap;
+}
+
+// Whether two fingers come closer than gapMm (capsuleGap(a, b, gapMm) < gapMm, without
+// measuring every pair).
+bool closerThan(const FingerGeometry& a, const FingerBounds& ba, const FingerGeometry& b,
+                const FingerBounds& bb, double gapMm) {
+  if (apart(ba.whole, bb.whole, gapMm)) return false;
+  for (int sa = 0; sa < 3; ++sa) {
+    for (int sb = 0; sb < 3; ++sb) {
+      if (capsulesApart(ba, sa, bb, sb, gapMm)) continue;
+      const double d = segmentDistance(a.jointMm[sa], a.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
+      if (d - a.radiusMm[sa] - b.radiusMm[sb] < gapMm) return true;
+    }
+  }
+  return false;
 }
 
 // Whether finger f, posed as in p, leaves its neighbours room: each neighbour, turned half way
@@ -366,8 +418,9 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
   // finger it touches.
   auto trouble = [&](const HandGeometry& g, int f) {
     if (lowOnOther(g, f)) return kFingers;
+    const HandBounds b = boundsOf(g);
     for (int o = 0; o < kFingers; ++o) {
-      if (o != f && capsuleGap(g.fingers[f], g.fingers[o], kGapMm) < kGapMm) return o;
+      if (o != f && closerThan(g.fingers[f], b[f], g.fingers[o], b[o], kGapMm)) return o;
     }
     return -1;
   };
@@ -381,12 +434,11 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
     for (int f = 0; f < kFingers; ++f) {
       if (!holding[f] && lowOnOther(g, f)) return false;
     }
-    std::array<FingerSphere, kFingers> sphere;
-    for (int f = 0; f < kFingers; ++f) sphere[f] = fingerSphere(g.fingers[f]);
+    const HandBounds bd = boundsOf(g);
     for (int a = 0; a < kFingers; ++a) {
       for (int b = a + 1; b < kFingers; ++b) {
-        if ((holding[a] && holding[b]) || apart(sphere[a], sphere[b], kGapMm)) continue;
-        if (capsuleGap(g.fingers[a], g.fingers[b]) < kGapMm) return false;
+        if (holding[a] && holding[b]) continue;
+        if (closerThan(g.fingers[a], bd[a], g.fingers[b], bd[b], kGapMm)) return false;
       }
     }
     return true;
@@ -1173,6 +1225,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     bool lastGValid = false;
     for (int pass = 0; pass < 2; ++pass) {
       const HandGeometry g = forwardKinematics(hand, side, p);
+      const HandBounds bd = boundsOf(g);
       lastG = g;
       lastGValid = true;
       std::array<double, kFingers> turnBy{}, raiseBy{};
@@ -1182,7 +1235,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double wa = freedom[a], wb = freedom[b];
         if (wa + wb <= 0.0) continue;
         constexpr double kSoft = 1.0;
-        const double gap = capsuleGap(g.fingers[a], g.fingers[b], cfg.collisionMarginMm + kSoft);
+        const double gap = capsuleGap(g.fingers[a], bd[a], g.fingers[b], bd[b], cfg.collisionMarginMm + kSoft);
         const double short_ = cfg.collisionMarginMm - gap;
         const double need = short_ >= kSoft ? short_ : (short_ > -kSoft ? (short_ + kSoft) * (short_ + kSoft) / (4 * kSoft) : 0.0);
         if (need <= 0.0) continue;
