@@ -434,23 +434,29 @@ HandPose HandPose::fromParams(const std::array<double, kPoseParams>& p) {
 
 // --- forward kinematics ------------------------------------------------------------------------
 
+namespace {
+void poseFinger(const Digit& d, const Placement& pl, const std::array<double, kJoints>& q, FingerGeometry& fg) {
+  const double a = d.splayRad + d.spreadSign * q[0] * kDeg;
+  const double sa = std::sin(a), ca = std::cos(a);
+  const Planar p = planar(d, q[1] * kDeg, q[2] * kDeg, q[3] * kDeg);
+  for (int i = 0; i < 4; ++i) fg.jointMm[i] = pl.toKeyboard(toHand(d, sa, ca, p.u[i], p.v[i]));
+  fg.padMm = pl.toKeyboard(toHand(d, sa, ca, p.padU, p.padV));
+  fg.radiusMm = d.radiusMm;
+}
+}  // namespace
+
 HandGeometry forwardKinematics(const HandModel& hand, Hand side, const HandPose& pose) {
   const Layout& L = layoutFor(hand);
   const Placement pl = placementOf(side, pose);
   HandGeometry g;
   g.wristMm = pose.rootMm;
-  for (int f = 0; f < kFingers; ++f) {
-    const Digit& d = L.digit[f];
-    const auto& q = pose.jointDeg[f];
-    const double a = d.splayRad + d.spreadSign * q[0] * kDeg;
-    const double sa = std::sin(a), ca = std::cos(a);
-    const Planar p = planar(d, q[1] * kDeg, q[2] * kDeg, q[3] * kDeg);
-    FingerGeometry& fg = g.fingers[f];
-    for (int i = 0; i < 4; ++i) fg.jointMm[i] = pl.toKeyboard(toHand(d, sa, ca, p.u[i], p.v[i]));
-    fg.padMm = pl.toKeyboard(toHand(d, sa, ca, p.padU, p.padV));
-    fg.radiusMm = d.radiusMm;
-  }
+  for (int f = 0; f < kFingers; ++f) poseFinger(L.digit[f], pl, pose.jointDeg[f], g.fingers[f]);
   return g;
+}
+
+void updateFinger(const HandModel& hand, Hand side, const HandPose& pose, int finger, HandGeometry& g) {
+  assert(finger >= 0 && finger < kFingers);
+  poseFinger(layoutFor(hand).digit[finger], placementOf(side, pose), pose.jointDeg[finger], g.fingers[finger]);
 }
 
 glm::dvec3 padPosition(const HandModel& hand, Hand side, const HandPose& pose, int finger) {

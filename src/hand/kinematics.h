@@ -72,6 +72,10 @@ struct HandGeometry {
 // Forward kinematics for one hand (side Right or Left; Left mirrors the model).
 HandGeometry forwardKinematics(const HandModel& hand, Hand side, const HandPose& pose);
 
+// One finger of forwardKinematics(hand, side, pose), written into g.fingers[finger] (the
+// same bits): where a search moves one finger, the others need not be posed again.
+void updateFinger(const HandModel& hand, Hand side, const HandPose& pose, int finger, HandGeometry& g);
+
 // The pad of one finger only (cheaper; same result as forwardKinematics(...).fingers[f].padMm).
 glm::dvec3 padPosition(const HandModel& hand, Hand side, const HandPose& pose, int finger);
 

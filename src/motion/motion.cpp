@@ -485,18 +485,24 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
           q.jointDeg[f][j] = std::clamp(base[j] + u * mv[j], r.minDeg, r.maxDeg);
         }
       };
+      // Only finger f moves: the others' geometry stays that of p.
+      HandGeometry gq = g;
+      auto troubleAt = [&](const HandPose& q) {
+        updateFinger(hand, side, q, f, gq);
+        return trouble(gq, f) >= 0;
+      };
       for (int m = 0; m < count; ++m) {
         HandPose q = p;
         apply(q, moves[m], 1.0);
-        if (trouble(forwardKinematics(hand, side, q), f) >= 0) continue;
+        if (troubleAt(q)) continue;
         double lo = 0.0, hi = 1.0;
         for (int it = 0; it < 10; ++it) {
           const double mid = 0.5 * (lo + hi);
           apply(q, moves[m], mid);
-          (trouble(forwardKinematics(hand, side, q), f) >= 0 ? lo : hi) = mid;
+          (troubleAt(q) ? lo : hi) = mid;
         }
         apply(p, moves[m], hi);
-        g = forwardKinematics(hand, side, p);
+        updateFinger(hand, side, p, f, g);
         moved = true;
         break;
       }
@@ -1202,32 +1208,30 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // tops over the black keys' length, ramped in over 10 mm of depth) plus the clearance, its
     // knuckle (the thumb: its base) straightens by as much as lifts it there. The lift is a
     // smooth function of the shortfall, so the motion stays C1.
+    // The geometry of p, kept up to date finger by finger as the steps below change it (and
+    // handed to clearFreeFingers).
+    HandGeometry g = forwardKinematics(hand, side, p);
     for (int f = 0; f < kFingers; ++f) {
       // A striking finger away from its key's press (on its way, or let go) is lifted too, by
       // its freedom: a stroke whose target the hand has not reached yet, or has left, must not
       // sweep low over other keys.
       const double weight = std::max(liftWeight[f], freedom[f]);
       if (weight <= 0.0) continue;
-      const glm::dvec3 pad = padPosition(hand, side, p, f);
+      const glm::dvec3 pad = g.fingers[f].padMm;
       const double ramp = ease((pad.y - (blackFront - 10.0)) / 10.0);
       const double need = cfg.clearanceMm + 1.0 + blackHeight * ramp - pad.z;
       constexpr double kSoft = 2.0;
       const double lift = need >= kSoft ? need : (need > -kSoft ? (need + kSoft) * (need + kSoft) / (4 * kSoft) : 0.0);
       if (lift <= 0.0) continue;
       p.jointDeg[f][1] -= weight * lift / liftLeverMm[f] * (180.0 / M_PI);
+      updateFinger(hand, side, p, f, g);
     }
     // Neighbouring fingers keep apart: where two capsules come closer than collisionMarginMm,
     // both turn their spread away, each by its freedom (a smooth function of the overlap and of
     // the time to its own key's press, so that the motion stays continuous); a finger whose key
     // is down keeps its course.
-    // The geometry of the last pass, kept for clearFreeFingers where nothing changed after it.
-    HandGeometry lastG;
-    bool lastGValid = false;
     for (int pass = 0; pass < 2; ++pass) {
-      const HandGeometry g = forwardKinematics(hand, side, p);
       const HandBounds bd = boundsOf(g);
-      lastG = g;
-      lastGValid = true;
       std::array<double, kFingers> turnBy{}, raiseBy{};
       bool any = false;
       for (int a = 0; a + 1 < kFingers; ++a) {
@@ -1256,19 +1260,23 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       if (!any) break;
-      for (int q = 0; q < kFingers; ++q) p.jointDeg[q][0] += turnBy[q];
-      for (int q = 0; q < kFingers; ++q) p.jointDeg[q][1] += raiseBy[q];
-      lastGValid = false;
+      for (int q = 0; q < kFingers; ++q) {
+        p.jointDeg[q][0] += turnBy[q];
+        p.jointDeg[q][1] += raiseBy[q];
+        if (turnBy[q] != 0.0 || raiseBy[q] != 0.0) updateFinger(hand, side, p, q, g);
+      }
     }
     // Following postures move with the mean spread while a stroke's offsets were solved against
     // the posture at its keyframes: keep the sum inside the joint ranges.
     for (int f = 0; f < kFingers; ++f) {
+      bool changed = false;
       for (int q = 0; q < kJoints; ++q) {
         const JointRange& r = hand.jointLimits[f][q];
         const double v = softClamp(p.jointDeg[f][q], r.minDeg, r.maxDeg);
-        if (v != p.jointDeg[f][q]) lastGValid = false;
+        changed = changed || v != p.jointDeg[f][q];
         p.jointDeg[f][q] = v;
       }
+      if (changed) updateFinger(hand, side, p, f, g);
     }
     {
       std::array<bool, kFingers> pinned{};
@@ -1282,7 +1290,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (int f = 0; f < kFingers; ++f) freeAt[fi][f] = static_cast<float>(freedom[f]);
       gapAt[fi] = fade;
       HandPose q = p;
-      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, lastGValid ? &lastG : nullptr);
+      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, &g);
       Corr c{};
       if (correctionOf(hand, p, q, c)) corrs.push_back({fi, c});
       pinnedAt[fi] = pinned;
