@@ -153,7 +153,7 @@ Result<SpeedCostConfig> parseOnto(std::string_view text, const std::string& name
   }
   if (const toml::table* t = section("spans")) {
     r.onlyKeys(*t, "spans", {"large_span", "large_span_thumb", "small_span", "stretch_weight",
-                             "stretch_beyond_max", "chord_span_weight", "chord_finger_gap",
+                             "stretch_beyond_max", "chord_span_weight", "chord_finger_gap", "chord_stretch_weight",
                              "crossing_comfort_mm", "crossing_max_mm"});
     r.number(*t, "large_span", "spans", c.largeSpan, 0.0, 1e6);
     r.number(*t, "large_span_thumb", "spans", c.largeSpanThumb, 0.0, 1e6);
@@ -162,6 +162,7 @@ Result<SpeedCostConfig> parseOnto(std::string_view text, const std::string& name
     r.number(*t, "stretch_beyond_max", "spans", c.stretchBeyondMax, 0.0, 1e6);
     r.number(*t, "chord_span_weight", "spans", c.chordSpanWeight, 0.0, 1e6);
     r.number(*t, "chord_finger_gap", "spans", c.chordFingerGap, 0.0, 1e6);
+    r.number(*t, "chord_stretch_weight", "spans", c.chordStretchWeight, 0.0, 1e6);
     if (const toml::node* n = t->get("crossing_comfort_mm")) {
       r.vec(n, "spans.crossing_comfort_mm", c.crossingComfortMm, 0.0, 1000.0);
     }

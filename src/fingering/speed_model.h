@@ -14,8 +14,9 @@
 //   + stretch between consecutive fingertips beyond the pair's comfortable span
 // where h = mean over the chord's notes of (u(key) - refOffset(finger)): where the hand must stand
 // to play the chord in its reference posture. Node cost of a chord state: thumb / fifth on black,
-// weak-finger use, and within-chord spans beyond comfortable (spans beyond the hand's hard maximum
-// are not states at all).
+// weak-finger use, within-chord spans between neighbours, and any two of the chord's fingers
+// beyond their comfortable span (chordStretchWeight; spans beyond the hand's hard maximum are not
+// states at all).
 #pragma once
 #include <array>
 #include <filesystem>
@@ -74,6 +75,11 @@ struct SpeedCostConfig {
   double stretchBeyondMax = 3.0;
   double chordSpanWeight = 1.0;   // multiplies the span costs within a chord
   double chordFingerGap = 0.0;    // within a chord, per finger skipped between neighbours
+  // Within a chord, per semitone width by which any two of its fingers stand further apart
+  // than the pair's comfortable span (config/hands): a chord stretched to a pair's practical
+  // maximum (an octave with the thumb and middle finger) is what the hand reaches least
+  // surely; another pair of fingers that spans it comfortably is preferred.
+  double chordStretchWeight = 0.0;
 
   // A crossing (thumb under, finger over) between the thumb and finger f spans u-distance d
   // between the two keys: free up to crossingComfortMm[f - 1], then stretchWeight per semitone,

@@ -8,6 +8,8 @@
 #include <random>
 
 #include "fingering/planner.h"
+#include "midi_io/smf.h"
+#include "music/hand_split.h"
 #include "music/pitch.h"
 #include "test_support.h"
 
@@ -313,6 +315,87 @@ TEST(Planner, NoChordStateBreaksAHardSpanLimit) {
       }
     }
   }
+}
+
+// Within a chord, a pair of fingers stretched beyond its comfortable span costs
+// chordStretchWeight per semitone width of the excess: the octave C4+C5 with thumb and middle
+// finger (comfortable to about ten semitones) costs that much more than with thumb and little
+// finger (comfortable to thirteen), over what it costs without the term.
+TEST(Planner, AChordStretchedBeyondItsComfortableSpanCostsPerSemitone) {
+  const HandModel& hand = defaultHandModel();
+  Piece p;
+  for (int pitch : {60, 72}) {
+    Note n;
+    n.pitch = pitch;
+    n.offsetSec = 1.0;
+    n.hand = Hand::Right;
+    p.notes.push_back(n);
+  }
+  const std::vector<LineChord> chords = buildLineChords(p, Hand::Right, Keyboard());
+  ASSERT_EQ(chords.size(), 1u);
+  const double span = chords[0].notes[1].uMm - chords[0].notes[0].uMm;
+  ASSERT_GT(span, hand.spanComfortMm[0][2]);
+  ASSERT_LE(span, hand.spanComfortMm[0][4]);
+  auto costOf = [&](const SpeedCostConfig& cfg, int a, int b) {
+    for (const ChordState& s : chordStates(chords[0], hand, cfg)) {
+      if (s.fingers[0] == a && s.fingers[1] == b) return static_cast<double>(s.nodeCost);
+    }
+    ADD_FAILURE() << "no state " << a << "+" << b;
+    return 0.0;
+  };
+  SpeedCostConfig off = defaultSpeedCostConfig();
+  off.chordStretchWeight = 0.0;
+  SpeedCostConfig on = off;
+  on.chordStretchWeight = 3.0;
+  const double extra = (costOf(on, 1, 3) - costOf(on, 1, 5)) - (costOf(off, 1, 3) - costOf(off, 1, 5));
+  EXPECT_NEAR(extra, 3.0 * (span - hand.spanComfortMm[0][2]) / (164.5 / 12.0), 1e-4);
+  EXPECT_GT(defaultSpeedCostConfig().chordStretchWeight, 0.0);
+}
+
+// On the corpus scores, no octave on two keys is taken by a pair of fingers stretched beyond
+// their comfortable span where the thumb and little finger span it comfortably (octaves with
+// the thumb and middle finger: the hand reaches them least surely).
+TEST(Planner, CorpusChordsAreSpannedComfortablyWhereTheyCanBe) {
+  KENBAN_REQUIRE_CORPUS(dir);
+  const HandModel& hand = defaultHandModel();
+  const Keyboard kb;
+  int chordsSeen = 0, stretched = 0;
+  for (const char* sub : {"scores/piano-midi.de", "performances"}) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir / sub)) {
+      if (!e.is_regular_file() || e.path().extension() != ".mid") continue;
+      if (std::string(sub) == "performances" && e.path().filename() != "midi_score.mid") continue;
+      Result<midi::SmfFile> smf = midi::readSmfFile(e.path());
+      ASSERT_TRUE(smf.ok()) << e.path();
+      Piece piece = midi::smfToPiece(smf.value());
+      assignHands(piece);
+      const PlanResult r = planFingering(piece, kb, hand);
+      for (Hand h : {Hand::Right, Hand::Left}) {
+        for (const LineChord& c : buildLineChords(piece, h, kb)) {
+          std::vector<std::pair<double, int>> fs;  // (u, finger) of the fingered notes
+          for (const LineNote& n : c.notes) {
+            if (r.finger[n.noteIndex] > 0) fs.push_back({n.uMm, r.finger[n.noteIndex]});
+          }
+          if (fs.size() < 2) continue;
+          ++chordsSeen;
+          std::sort(fs.begin(), fs.end());
+          const double width = fs.back().first - fs.front().first;
+          const int lo = std::min(fs.front().second, fs.back().second), hi = std::max(fs.front().second, fs.back().second);
+          // An octave or more on two keys with a pair beyond its comfortable span, though thumb
+          // and little finger span it comfortably. (Narrower chords may take a stretched pair
+          // where other voices hold the thumb: 2-5 sixths in Bach.)
+          constexpr double kOctaveMm = 164.5;
+          if (fs.size() == 2 && width >= kOctaveMm - 1e-6 && width > hand.spanComfortMm[lo - 1][hi - 1] + 1e-6 &&
+              width <= hand.spanComfortMm[0][4]) {
+            ++stretched;
+            ADD_FAILURE() << e.path().filename() << ": " << spellPitch(piece.notes[c.notes.front().noteIndex].pitch)
+                          << " chord fingered " << lo << "-" << hi << " over " << width << " mm";
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(chordsSeen, 1000);
+  EXPECT_EQ(stretched, 0);
 }
 
 TEST(Planner, AChordWiderThanTheHandIsReducedAndReported) {
