@@ -95,7 +95,7 @@ HandModel makeAdultMedium() {
                                   {-15, -20, 0, 0},
                                   {-15, -20, 0, 0},
                                   {-15, -20, 0, 0}}};
-  const FingerJoints limitMax = {{{60, 35, 80, 80},
+  const FingerJoints limitMax = {{{75, 35, 80, 80},
                                   {20, 90, 105, 70},
                                   {15, 90, 105, 70},
                                   {15, 90, 105, 70},

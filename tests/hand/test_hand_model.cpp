@@ -4,13 +4,16 @@
 // Sections: presets, reference figures, derivations, spans, default model, broken files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "hand/hand_model.h"
+#include "hand/kinematics.h"
 #include "test_support.h"
 
 namespace kenban {
@@ -98,7 +101,9 @@ TEST(HandReference, JointLimitsAreTheClinicalRanges) {
     const HandModel m = loadPreset(p.name);
     const auto& t = m.jointLimits[0];
     EXPECT_EQ(t[0].minDeg, -30);
-    EXPECT_EQ(t[0].maxDeg, 60);
+    // The CMC spread's maximum is derived (config/hands): at least the clinical 60, and where
+    // the flat hand spans its flat span (checked in HandReference.TheFlatHandSpansTheFlatSpan).
+    EXPECT_GE(t[0].maxDeg, 60);
     EXPECT_EQ(t[1].minDeg, -25);
     EXPECT_EQ(t[1].maxDeg, 35);
     EXPECT_EQ(t[2].minDeg, -10);
@@ -119,6 +124,30 @@ TEST(HandReference, JointLimitsAreTheClinicalRanges) {
       EXPECT_NEAR(l[3].maxDeg, l[2].maxDeg * 2.0 / 3.0, 0.5);  // DIPmax = 2/3 PIPmax
     }
     EXPECT_EQ(m.spreadLimitDeg, (std::array<double, 4>{53, 17, 14, 32}));
+  }
+}
+
+// The hand flat (every flexion 0) with the thumb and little finger spread to their limits
+// spans the preset's flat span (thumb_little's maximum) from thumb tip to little fingertip, to
+// within a degree of the thumb's spread; so the hand on the keys reaches what the fingering
+// plans up to it.
+TEST(HandReference, TheFlatHandSpansTheFlatSpan) {
+  for (const PresetFigures& p : kPresets) {
+    SCOPED_TRACE(p.name);
+    const HandModel m = loadPreset(p.name);
+    auto flatSpan = [&](double thumbSpreadDeg) {
+      HandModel wide = m;
+      wide.jointLimits[0][0].maxDeg = std::max(wide.jointLimits[0][0].maxDeg, thumbSpreadDeg);
+      HandPose pose;
+      for (auto& finger : pose.jointDeg) finger = {0.0, 0.0, 0.0, 0.0};
+      pose.jointDeg[0][0] = thumbSpreadDeg;
+      pose.jointDeg[4][0] = m.jointLimits[4][0].maxDeg;
+      const HandGeometry g = forwardKinematics(wide, Hand::Right, pose);
+      return glm::length(g.fingers[4].jointMm[3] - g.fingers[0].jointMm[3]);
+    };
+    const double limit = m.jointLimits[0][0].maxDeg, want = m.spanMaxMm[0][4];
+    EXPECT_LE(flatSpan(limit - 1.0), want);
+    EXPECT_GE(flatSpan(limit + 1.0), want);
   }
 }
 
