@@ -74,6 +74,7 @@ std::vector<LineChord> buildLineChords(const Piece& piece, Hand hand, const Keyb
       ln.uMm = sign * keyboard.lateralMm(std::clamp(n.pitch, 0, 127));
       ln.black = Keyboard::isBlack(n.pitch);
       ln.fixedFinger = (n.finger >= 1 && n.finger <= 5) ? n.finger : 0;
+      ln.offsetSec = n.offsetSec;
       lc.notes.push_back(ln);
     }
     std::sort(lc.notes.begin(), lc.notes.end(),
@@ -229,11 +230,23 @@ double transitionCost(const LineChord& a, const ChordState& sa, const LineChord&
   const double full = cfg.biasFullRatio * a.gapBeforeSec;
   const double fade = a.gapBeforeSec > 0.0 && gap > full ? full / gap : 1.0;
   const int na = sa.size, nb = sb.size;
+  // A finger taken to another key while its note still sounds cuts that note short (not faded:
+  // the note is as long at any tempo).
+  double held = 0.0;
+  if (cfg.heldFinger > 0.0) {
+    for (int i = 0; i < na; ++i) {
+      const double cut = std::min(a.notes[i].offsetSec - b.onsetSec, cfg.heldFingerCapSec);
+      if (cut <= 0.0) continue;
+      for (int j = 0; j < nb; ++j) {
+        if (sa.fingers[i] == sb.fingers[j] && a.notes[i].pitch != b.notes[j].pitch) held += cfg.heldFinger * cut;
+      }
+    }
+  }
   if (na == 1 && nb == 1) {
     const LineNote& x = a.notes[0];
     const LineNote& y = b.notes[0];
-    return speed + fade * pairBias(sa.fingers[0], x.uMm, x.black, x.pitch, sb.fingers[0], y.uMm,
-                                   y.black, y.pitch, hand, cfg);
+    return speed + held + fade * pairBias(sa.fingers[0], x.uMm, x.black, x.pitch, sb.fingers[0], y.uMm,
+                                          y.black, y.pitch, hand, cfg);
   }
   // Outer voices: the thumb-side notes and the little-finger-side notes, averaged.
   const LineNote& lo0 = a.notes[0];
@@ -253,7 +266,7 @@ double transitionCost(const LineChord& a, const ChordState& sa, const LineChord&
       }
     }
   }
-  return speed + fade * c;
+  return speed + held + fade * c;
 }
 
 double pathCost(std::span<const LineChord> chords, std::span<const ChordState> states,

@@ -51,6 +51,7 @@ struct LineNote {
   bool black = false;
   int fixedFinger = 0;  // 1..5 or 0
   bool tonic = false;   // the key is the local tonic (music/key.h)
+  double offsetSec = 0.0;  // the note's release
 };
 
 struct LineChord {

@@ -87,6 +87,11 @@ struct SpeedCostConfig {
   std::array<double, 5> crossingComfortMm{0.0, 41.0, 27.0, 14.0, 0.0};
   double crossingMaxMm = 120.0;
   double sameFingerInChords = 1.0;  // chord to chord: a finger kept on a different key
+  // Per second (up to heldFingerCapSec) by which a note is cut short because its finger goes to
+  // another key of the next chord while the note still sounds (a teacher keeps a held note's
+  // finger on it).
+  double heldFinger = 0.0;
+  double heldFingerCapSec = 1.0;
 };
 
 // The defaults used when no file is given; identical to config/costs/speed.toml (tested).

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <tuple>
 
 #include "fingering/planner.h"
 #include "midi_io/smf.h"
@@ -396,6 +397,45 @@ TEST(Planner, CorpusChordsAreSpannedComfortablyWhereTheyCanBe) {
   }
   EXPECT_GT(chordsSeen, 1000);
   EXPECT_EQ(stretched, 0);
+}
+
+// A finger taken to another key while its note still sounds costs heldFinger per second the
+// note is cut short (up to heldFingerCapSec); the same move after the note ends costs nothing
+// more, and neither does another finger.
+TEST(Planner, AFingerLeavingASoundingNoteCostsPerSecondCutShort) {
+  const HandModel& hand = defaultHandModel();
+  auto chordsFor = [](double firstOffset) {
+    Piece p;
+    for (auto [pitch, on, off] : {std::tuple{60, 0.0, firstOffset}, std::tuple{64, 0.5, 1.0}}) {
+      Note n;
+      n.pitch = pitch;
+      n.onsetSec = on;
+      n.offsetSec = off;
+      n.hand = Hand::Right;
+      p.notes.push_back(n);
+    }
+    return buildLineChords(p, Hand::Right, Keyboard());
+  };
+  ChordState s1, s2, s3;
+  s1.size = s2.size = s3.size = 1;
+  s1.fingers[0] = 2;
+  s2.fingers[0] = 2;
+  s3.fingers[0] = 3;
+  SpeedCostConfig cfg = defaultSpeedCostConfig();
+  ASSERT_GT(cfg.heldFinger, 0.0);
+  cfg.heldFinger = 2.0;
+  cfg.heldFingerCapSec = 1.0;
+  for (double off : {0.5, 0.8, 3.0}) {
+    SCOPED_TRACE(off);
+    const std::vector<LineChord> held = chordsFor(off), released = chordsFor(0.5);
+    ASSERT_EQ(held.size(), 2u);
+    const double cut = std::min(off - 0.5, 1.0);
+    EXPECT_NEAR(transitionCost(held[0], s1, held[1], s2, hand, cfg) -
+                    transitionCost(released[0], s1, released[1], s2, hand, cfg),
+                2.0 * cut, 1e-9);
+    EXPECT_NEAR(transitionCost(held[0], s1, held[1], s3, hand, cfg),
+                transitionCost(released[0], s1, released[1], s3, hand, cfg), 1e-12);
+  }
 }
 
 TEST(Planner, AChordWiderThanTheHandIsReducedAndReported) {
