@@ -913,7 +913,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const std::vector<int>& other = byFinger[g];
         auto it = std::upper_bound(other.begin(), other.end(), on,
                                    [&](double x, int j) { return x < piece.notes[j].onsetSec; });
-        for (; it != other.end() && piece.notes[*it].onsetSec < off; ++it) {
+        // (Also a neighbour that presses just after this note ends, within legatoLiftSec: the
+        // finger is still near its key then, on its way up.)
+        for (; it != other.end() && piece.notes[*it].onsetSec < off + cfg.legatoLiftSec; ++it) {
           const double onJ = piece.notes[*it].onsetSec;
           HandPose q = poseAt(w, onJ, hand);
           // (Where a finger does not reach its key there, its nearest posture: a hold slides or

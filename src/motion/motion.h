@@ -39,9 +39,10 @@ struct MotionConfig {
   // repeatLiftSec before that onset, to come back up over the key.
   double minPressSec = 0.01;
   double repeatLiftSec = 0.012;
-  // A finger whose held key would touch a neighbour pressing the next key lets go this long
-  // before that onset.
-  double legatoLiftSec = 0.03;
+  // A finger whose held key would touch a neighbour pressing the next key (while the key is
+  // held, or up to this long after its release, when the finger is still on its way up) lets go
+  // this long before that onset.
+  double legatoLiftSec = 0.012;
   double legatoGapMm = 2.0;  // ... where they would come closer than this
   // Fingers that are not playing keep their pads at least this far above the black-key tops.
   double clearanceMm = 2.0;

@@ -329,6 +329,21 @@ TEST(Motion, LegatoIntoANeighbourLetsGoBeforeTheyTouch) {
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
+// The same legato as written in scores, each note ending a millisecond before the next begins
+// (the Mozart sonata's right hand: A5 with the middle finger, then G#5 with the index): the
+// middle finger, still on its way up as the index presses, lets go in time.
+TEST(Motion, LegatoEndingJustBeforeTheNeighbourPressesLetsGoInTime) {
+  Piece p;
+  const std::vector<int> pitches = {83, 81, 80, 81, 80, 81};
+  const std::vector<int> fingers = {5, 3, 2, 3, 2, 3};
+  for (std::size_t i = 0; i < pitches.size(); ++i) {
+    p.notes.push_back(note(pitches[i], Hand::Right, 0.5 + 0.125 * i, 0.5 + 0.125 * i + 0.124));
+  }
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+}
+
 // A chord wider than the hand: the note it cannot reach is reported, and the finger that
 // does not reach it presses no other key on its way.
 TEST(Motion, AKeyOutOfReachIsReportedAndNoOtherKeyPressed) {
