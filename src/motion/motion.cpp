@@ -469,7 +469,13 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
       if (o == kFingers) {
         add(0.0, -45.0, 0.0);
         add(0.0, -45.0, -40.0);
-      } else if (o == 0 || f == 0) {
+      } else if (f == 0) {
+        // The thumb passes under: it turns aside below the finger over it, and lifts only
+        // where that does not clear it (lifting takes it up into the finger).
+        add(away * 30.0, 0.0, 0.0);
+        add(0.0, -45.0, 0.0);
+        add(away * 30.0, -45.0, 0.0);
+      } else if (o == 0) {
         add(0.0, -45.0, 0.0);
         add(away * 30.0, 0.0, 0.0);
         add(away * 30.0, -45.0, 0.0);
