@@ -96,7 +96,7 @@ struct MotionConfig {
   // ... and fade out over this time before a finger's key goes down (and in after it is up).
   // (and longer for a large correction: no joint fades faster than clearFadeDegPerSec).
   double clearFadeSec = 0.006;
-  double clearFadeDegPerSec = 2500.0;
+  double clearFadeDegPerSec = 1200.0;
   DepthModel depth;
 };
 

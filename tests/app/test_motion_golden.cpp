@@ -168,10 +168,10 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               "collisions %ld, accidental %ld, peak hand speed %.2f m/s\n",
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, accidental, peak);
-  // Guards against losing ground on the whole corpus (the figures of this version: 99.23 %,
-  // 474 colliding finger pairs x frames, 155 accidental presses, out of about 370,000 frames).
-  EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.0);
-  EXPECT_LE(collisions, 600);
+  // Guards against losing ground on the whole corpus (the figures of this version: 99.67 %,
+  // 202 colliding finger pairs x frames, 147 accidental presses, out of about 370,000 frames).
+  EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.5);
+  EXPECT_LE(collisions, 300);
   EXPECT_LE(accidental, 200);
 }
 

@@ -193,8 +193,16 @@ TEST(MotionWindow, AChangeInTheMiddleBlendsInAndOutOfTheFramesAround) {
       }
     }
   }
+  // No frame steps much further than the offline motions of either fingering do.
+  const Motion offlineOther = planMotion(p, other, kb, hand);
+  double stepOther = 0.0;
+  for (std::size_t f = 1; f < offlineOther.right.frames.size(); ++f) {
+    for (int c = 0; c < kPoseParams; ++c) {
+      stepOther = std::max(stepOther, std::abs(offlineOther.right.frames[f][c] - offlineOther.right.frames[f - 1][c]));
+    }
+  }
   EXPECT_GT(changed, 0);
-  EXPECT_LE(step, 1.25 * stepBefore + 0.5);
+  EXPECT_LE(step, 1.25 * std::max(stepBefore, stepOther) + 0.5);
 }
 
 }  // namespace
