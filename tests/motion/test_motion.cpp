@@ -313,19 +313,25 @@ TEST(Motion, AKeyStruckAgainIsLetGoFirst) {
   EXPECT_GE(framesPressed(m, Hand::Right, 2, 76, 0.5), static_cast<int>(0.45 * m.fps));
 }
 
+// A line of one hand from 0.5 s, a note every stepSec, each 0.124 s long, with its fingers:
+// every note struck accurately and no two fingers touching.
+MotionCheckReport legatoLine(const std::vector<int>& pitches, const std::vector<int>& fingers, Hand hand,
+                             double stepSec) {
+  Piece p;
+  for (std::size_t i = 0; i < pitches.size(); ++i) {
+    p.notes.push_back(note(pitches[i], hand, 0.5 + stepSec * i, 0.5 + stepSec * i + 0.124));
+  }
+  const MotionCheckReport r = planFingered(p, fingers).r;
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  return r;
+}
+
 // Legato between neighbouring fingers a semitone apart (the left hand's middle finger on G3 held
 // into the index on Ab3, which the wrist reaches only by turning the two fingers toward each
 // other): the held finger lets go before the neighbour presses, rather than the two touching.
 TEST(Motion, LegatoIntoANeighbourLetsGoBeforeTheyTouch) {
-  Piece p;
-  const std::vector<int> pitches = {53, 56, 55, 56, 48, 51};
-  const std::vector<int> fingers = {3, 2, 3, 2, 5, 4};
-  for (std::size_t i = 0; i < pitches.size(); ++i) {
-    p.notes.push_back(note(pitches[i], Hand::Left, 0.5 + 0.107 * i, 0.5 + 0.107 * i + 0.124));
-  }
-  const auto [m, r] = planFingered(p, fingers);
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  const MotionCheckReport r = legatoLine({53, 56, 55, 56, 48, 51}, {3, 2, 3, 2, 5, 4}, Hand::Left, 0.107);
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
@@ -333,15 +339,7 @@ TEST(Motion, LegatoIntoANeighbourLetsGoBeforeTheyTouch) {
 // (the Mozart sonata's right hand: A5 with the middle finger, then G#5 with the index): the
 // middle finger, still on its way up as the index presses, lets go in time.
 TEST(Motion, LegatoEndingJustBeforeTheNeighbourPressesLetsGoInTime) {
-  Piece p;
-  const std::vector<int> pitches = {83, 81, 80, 81, 80, 81};
-  const std::vector<int> fingers = {5, 3, 2, 3, 2, 3};
-  for (std::size_t i = 0; i < pitches.size(); ++i) {
-    p.notes.push_back(note(pitches[i], Hand::Right, 0.5 + 0.125 * i, 0.5 + 0.125 * i + 0.124));
-  }
-  const auto [m, r] = planFingered(p, fingers);
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  legatoLine({83, 81, 80, 81, 80, 81}, {5, 3, 2, 3, 2, 3}, Hand::Right, 0.125);
 }
 
 // A chord wider than the hand: the note it cannot reach is reported, and the finger that
