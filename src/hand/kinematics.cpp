@@ -680,7 +680,7 @@ Tied tiedChain(const Digit& d, double s) {
 
 void setSolverGrids(Digit& d) {
   for (int i = 0; i <= Digit::kTiedCells; ++i) {
-    d.tiedGrid[i] = tiedChain(d, i == 0 ? 0.0 : static_cast<double>(i) / Digit::kTiedCells);
+    d.tiedGrid[i] = tiedChain(d, static_cast<double>(i) / Digit::kTiedCells);
   }
   for (int i = 0; i <= Digit::kReachCells; ++i) {
     const double a1 = gridPoint(d.loRad[1], d.hiRad[1], Digit::kReachCells, i) - d.tiltRad;

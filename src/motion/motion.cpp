@@ -203,8 +203,12 @@ bool capsulesApart(const FingerBounds& a, int sa, const FingerBounds& b, int sb,
   return glm::dot(dc, dc) > reach * reach;
 }
 
+// The least capsule-to-capsule distance between two fingers; infinity where it is surely more
+// than beyondMm (infinite: every pair is measured). It stops at the first pair closer than
+// stopBelowMm, and returns that pair's distance.
 double capsuleGap(const FingerGeometry& a, const FingerBounds& ba, const FingerGeometry& b,
-                  const FingerBounds& bb, double beyondMm) {
+                  const FingerBounds& bb, double beyondMm,
+                  double stopBelowMm = -std::numeric_limits<double>::infinity()) {
   double gap = std::numeric_limits<double>::infinity();
   // Whole fingers first: most pairs of a hand are far apart.
   if (apart(ba.whole, bb.whole, beyondMm)) return gap;
@@ -213,39 +217,21 @@ double capsuleGap(const FingerGeometry& a, const FingerBounds& ba, const FingerG
       if (capsulesApart(ba, sa, bb, sb, beyondMm)) continue;
       const double d = segmentDistance(a.jointMm[sa], a.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
       gap = std::min(gap, d - a.radiusMm[sa] - b.radiusMm[sb]);
+      if (gap < stopBelowMm) return gap;
     }
   }
   return gap;
 }
 
-// The least capsule-to-capsule distance between two fingers; with beyondMm, infinity where it
-// is surely more than that.
 double capsuleGap(const FingerGeometry& a, const FingerGeometry& b,
                   double beyondMm = std::numeric_limits<double>::infinity()) {
-  if (beyondMm < std::numeric_limits<double>::infinity()) return capsuleGap(a, boundsOf(a), b, boundsOf(b), beyondMm);
-  double gap = std::numeric_limits<double>::infinity();
-  for (int sa = 0; sa < 3; ++sa) {
-    for (int sb = 0; sb < 3; ++sb) {
-      const double d = segmentDistance(a.jointMm[sa], a.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
-      gap = std::min(gap, d - a.radiusMm[sa] - b.radiusMm[sb]);
-    }
-  }
-  return gap;
+  return capsuleGap(a, boundsOf(a), b, boundsOf(b), beyondMm);
 }
 
-// Whether two fingers come closer than gapMm (capsuleGap(a, b, gapMm) < gapMm, without
-// measuring every pair).
+// Whether two fingers come closer than gapMm, without measuring every pair.
 bool closerThan(const FingerGeometry& a, const FingerBounds& ba, const FingerGeometry& b,
                 const FingerBounds& bb, double gapMm) {
-  if (apart(ba.whole, bb.whole, gapMm)) return false;
-  for (int sa = 0; sa < 3; ++sa) {
-    for (int sb = 0; sb < 3; ++sb) {
-      if (capsulesApart(ba, sa, bb, sb, gapMm)) continue;
-      const double d = segmentDistance(a.jointMm[sa], a.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
-      if (d - a.radiusMm[sa] - b.radiusMm[sb] < gapMm) return true;
-    }
-  }
-  return false;
+  return capsuleGap(a, ba, b, bb, gapMm, gapMm) < gapMm;
 }
 
 // Whether finger f, posed as in p, leaves its neighbours room: each neighbour, turned half way

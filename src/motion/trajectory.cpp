@@ -496,11 +496,10 @@ std::vector<StrikePoint> strikePoints(const Piece& piece, std::span<const int> f
     const int f = fingers[i];
     if (note.hand != side || f < 1 || f > kFingers || !keyboard.contains(note.pitch)) continue;
     const KeyGeometry& k = keyboard.key(note.pitch);
-    constexpr double kEdgeMm = kStrikeEdgeMm;
     double y = std::clamp(wristY.value(note.onsetSec) + padForwardMm[static_cast<std::size_t>(f - 1)],
-                          k.depthFrontMm + kEdgeMm, k.depthBackMm - kEdgeMm);
-    if (!k.black && std::abs(y - k.wideDepthBackMm) < kEdgeMm) {
-      y = k.wideDepthBackMm - kEdgeMm;
+                          k.depthFrontMm + kStrikeEdgeMm, k.depthBackMm - kStrikeEdgeMm);
+    if (!k.black && std::abs(y - k.wideDepthBackMm) < kStrikeEdgeMm) {
+      y = k.wideDepthBackMm - kStrikeEdgeMm;
     }
     const bool narrow = !k.black && y > k.wideDepthBackMm;
     out[i] = {narrow ? 0.5 * (k.narrowLeftMm + k.narrowRightMm) : k.lateralMm, y};
