@@ -13,6 +13,8 @@
 // - Interpolation: each finger's joints are its following posture plus an offset; the offset is 0
 //   at the stroke's first and last keyframes and is interpolated by cubic Hermite segments with
 //   zero slope at every keyframe, so every joint is C1 in time.
+// - A finger whose pad the moving hand carries off its own key (while held, let go, or on its
+//   way) lifts clear of the keys as a following finger does, smoothly by how far off it is.
 // - Last, clearFreeFingers moves each finger that is not holding a key down by the least amount
 //   that clears it of other keys and fingers; those corrections are eased in time (C1).
 #include "motion/motion.h"
@@ -380,6 +382,25 @@ struct OwnKey {
   double t0, t1;
   int pitch;
 };
+
+// How far the point (x, y) lies outside key k's top surface, sideways or beyond its back end
+// (negative inside: how far inside the nearest of those edges; the keys have no front edge).
+double outsideKeyMm(const Keyboard& kb, const KeyGeometry& k, const glm::dvec3& at) {
+  const KeyboardConfig& c = kb.config();
+  auto rect = [&](double x0, double x1, double y0, double y1) {
+    const double dx = std::max({x0 - at.x, 0.0, at.x - x1});
+    const double dy = std::max({y0 - at.y, 0.0, at.y - y1});
+    if (dx > 0.0 || dy > 0.0) return std::hypot(dx, dy);
+    return -std::min({at.x - x0, x1 - at.x, at.y - y0, y1 - at.y});
+  };
+  constexpr double kFront = -std::numeric_limits<double>::infinity();
+  if (k.black) {
+    return rect(k.lateralMm - k.widthMm / 2, k.lateralMm + k.widthMm / 2, kFront, c.blackFrontMm + c.blackKeyLengthMm);
+  }
+  const double half = c.whiteKeyPitchMm / 2;
+  return std::min(rect(k.lateralMm - half, k.lateralMm + half, kFront, k.wideDepthBackMm),
+                  rect(k.narrowLeftMm, k.narrowRightMm, kFront, c.whiteKeyLengthMm));
+}
 
 // The last word on the fingers that are not holding a key down (the smooth corrections of the
 // frame loop leave a few contacts where several act at once): each such finger whose pad is
@@ -1136,6 +1157,18 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     }
     return false;
   };
+  // How far finger f's pad lies outside the nearest of the keys its strokes are for at time t
+  // (infinite where no stroke window holds t).
+  auto offOwnKeyMm = [&](int f, const glm::dvec3& pad, double t) {
+    const std::vector<OwnKey>& v = ownKeys[f];
+    auto it = std::upper_bound(v.begin(), v.end(), t, [](double x, const OwnKey& o) { return x < o.t0; });
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 16 && it != v.begin(); ++k) {
+      --it;
+      if (it->t1 >= t) best = std::min(best, outsideKeyMm(kb, kb.key(it->pitch), pad));
+    }
+    return best;
+  };
   for (std::size_t fi = 0; fi < nf; ++fi) {
     const double t = out.frameTimes[fi];
     HandPose p = poseAt(w, t, hand);
@@ -1209,9 +1242,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // A striking finger away from its key's press (on its way, or let go) is lifted too, by
       // its freedom: a stroke whose target the hand has not reached yet, or has left, must not
       // sweep low over other keys.
-      const double weight = std::max(liftWeight[f], freedom[f]);
-      if (weight <= 0.0) continue;
+      // (And one whose pad strays off its own key: see offKeyRampMm.)
       const glm::dvec3 pad = g.fingers[f].padMm;
+      double weight = std::max(liftWeight[f], freedom[f]);
+      if (weight < 1.0) {
+        const double off = offOwnKeyMm(f, pad, t);
+        if (off < std::numeric_limits<double>::infinity()) weight = 1.0 - (1.0 - weight) * (1.0 - ease((off + cfg.offKeyInsideMm) / cfg.offKeyRampMm));  // a smooth max
+      }
+      if (weight <= 0.0) continue;
       const double ramp = ease((pad.y - (blackFront - 10.0)) / 10.0);
       const double need = cfg.clearanceMm + 1.0 + blackHeight * ramp - pad.z;
       constexpr double kSoft = 2.0;

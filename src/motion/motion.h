@@ -46,6 +46,11 @@ struct MotionConfig {
   double legatoGapMm = 2.0;  // ... where they would come closer than this
   // Fingers that are not playing keep their pads at least this far above the black-key tops.
   double clearanceMm = 2.0;
+  // A finger in a stroke whose pad strays off its own key (the hand moving on under a held or
+  // released finger, or carrying it toward its key) lifts clear of the keys like a following
+  // finger: from offKeyInsideMm inside the key's edge, fully offKeyRampMm further out.
+  double offKeyInsideMm = 1.0;
+  double offKeyRampMm = 4.0;
   // The wrist stands this much lower than the striking finger's reach allows at the onset, so
   // that the finger still reaches while the hand moves during the hold.
   double reachMarginMm = 6.0;

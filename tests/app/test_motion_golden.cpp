@@ -162,6 +162,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
     if (rel.find("pianobooster") != std::string::npos) {
       EXPECT_EQ(r.notesAccurate, r.notes) << rel << (r.inaccurate.empty() ? "" : ": " + r.inaccurate[0]);
       EXPECT_GE(r.f1, 0.99) << rel;
+      EXPECT_EQ(r.accidentalPresses, 0) << rel << (r.accidentalExamples.empty() ? "" : ": " + r.accidentalExamples[0]);
     }
   }
   std::printf("[ measured ] all %zu files: %ld notes, accuracy %.3f %%, worst F1 %.4f, joints %ld, "
@@ -169,10 +170,10 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, accidental, peak);
   // Guards against losing ground on the whole corpus (the figures of this version: 99.67 %,
-  // 202 colliding finger pairs x frames, 147 accidental presses, out of about 370,000 frames).
+  // 205 colliding finger pairs x frames, 58 accidental presses, out of about 370,000 frames).
   EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.5);
   EXPECT_LE(collisions, 300);
-  EXPECT_LE(accidental, 200);
+  EXPECT_LE(accidental, 100);
 }
 
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame

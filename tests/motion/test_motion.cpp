@@ -209,6 +209,29 @@ TEST(Motion, AHeldKeyTheHandMustLeaveIsLetGoNotDragged) {
   EXPECT_LT(r.recall, 0.99);
 }
 
+// A triad held and let go as the hand leaps an octave and a half down: the fingers that let go
+// are carried off their keys by the leaving hand, and lift clear of the keys they pass over
+// rather than sweeping across them.
+TEST(Motion, FingersCarriedOffTheirKeysLiftClear) {
+  Piece p;
+  auto add = [&](int pitch, double on, double off) {
+    Note n;
+    n.onsetSec = on;
+    n.offsetSec = off;
+    n.pitch = pitch;
+    n.hand = Hand::Right;
+    p.notes.push_back(n);
+  };
+  add(65, 0.5, 1.0);  // F4, G4, A4, held to 1.0 s
+  add(67, 0.6, 1.0);
+  add(69, 0.7, 1.0);
+  add(46, 1.08, 1.38);  // Bb2 80 ms later
+  add(48, 1.38, 1.68);
+  const MotionCheckReport r = planAndCheck(p);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+}
+
 // An octave with thumb and little finger (a stretch the thumb makes by swinging toward the
 // front of its key) and a sixth with thumb and index, in both hands.
 TEST(Motion, WideChordsAreReached) {
