@@ -1066,8 +1066,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // one at the onset replaces an optional one before it.
       constexpr double kMinGapSec = 0.004;
       auto push = [&](const Keyframe& kf, bool required) {
-        while (required && s.keys.size() > 1 && kf.t - s.keys.back().t < kMinGapSec) s.keys.pop_back();
-        if (!required && kf.t - s.keys.back().t < kMinGapSec) return;
+        // (To a nanosecond: the touch and the release are keyDownSec = kMinGapSec from the
+        // onset and the offset, and must not be lost to rounding.)
+        while (required && s.keys.size() > 1 && kf.t - s.keys.back().t < kMinGapSec - 1e-9) s.keys.pop_back();
+        if (!required && kf.t - s.keys.back().t < kMinGapSec - 1e-9) return;
         s.keys.push_back(kf);
       };
       if (approach > start + 1e-9 && approach < on - 1e-9) push(solve(approach, above, err), false);

@@ -232,6 +232,42 @@ TEST(Motion, FingersCarriedOffTheirKeysLiftClear) {
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
+// A key comes up at its note's offset: in the first frame after it (at 1000 fps), no pad holds
+// it down (the check's share of the travel), while it is down before the release begins.
+TEST(Motion, KeysComeUpAtTheirOffsets) {
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  // Detached notes late in a piece (times whose differences round below the keyframe spacing).
+  Piece p = line({60, 64, 67, 64, 60, 64, 67, 64, 60}, Hand::Right, 0.3, 33.3);
+  for (Note& n : p.notes) n.offsetSec -= 0.1;
+  const PlanResult r = planFingering(p, kb, hand);
+  MotionConfig mc;
+  mc.fps = 1000.0;  // a frame within a millisecond of each offset
+  const Motion m = planMotion(p, r.finger, kb, hand, mc);
+  auto pressedShare = [&](std::size_t f, int pitch) {
+    const HandGeometry g = forwardKinematics(hand, Hand::Right, HandPose::fromParams(m.right.frames[f]));
+    double best = 0.0;
+    for (const FingerGeometry& fg : g.fingers) {
+      if (keyUnder(kb, fg.padMm.x, fg.padMm.y) != pitch) continue;
+      best = std::max(best, (kb.key(pitch).topZMm - fg.padMm.z) / kb.key(pitch).travelMm);
+    }
+    return best;
+  };
+  MotionCheckConfig cc;
+  for (const Note& n : p.notes) {
+    std::size_t after = 0, before = 0;
+    for (std::size_t f = 0; f < m.frameTimes.size(); ++f) {
+      if (m.frameTimes[f] < n.offsetSec - 0.012) before = f;
+      if (m.frameTimes[f] > n.offsetSec) {
+        after = f;
+        break;
+      }
+    }
+    EXPECT_GE(pressedShare(before, n.pitch), cc.downShare) << "note at " << n.onsetSec << " s, before its release";
+    EXPECT_LT(pressedShare(after, n.pitch), cc.downShare) << "note at " << n.onsetSec << " s, after its offset";
+  }
+}
+
 // An octave with thumb and little finger (a stretch the thumb makes by swinging toward the
 // front of its key) and a sixth with thumb and index, in both hands.
 TEST(Motion, WideChordsAreReached) {
