@@ -67,6 +67,13 @@ nlohmann::json checkJson(const MotionCheckReport& r) {
           {"frame_precision", r.precision},
           {"frame_recall", r.recall},
           {"frames_scored", r.framesScored},
+          {"key_frames_expected", r.keyFramesExpected},
+          {"key_frames_missed",
+           {{"struck_again", r.missedRestrike},
+            {"finger_moves_on", r.missedFingerMoves},
+            {"onset_offset_edges", r.missedEdges},
+            {"let_go_early", r.missedLetGo}}},
+          {"let_go_notes", r.letGoNotes},
           {"joint_limit_violations", r.jointViolations},
           {"joint_examples", r.jointExamples},
           {"finger_collisions", r.collisions},
@@ -92,6 +99,13 @@ std::string checkText(const MotionCheckReport& r) {
                 r.framesScored, r.jointViolations, r.collisions, r.accidentalPresses,
                 r.peakSpeedRightMps, r.peakSpeedLeftMps);
   std::string s = buf;
+  const long missed = r.missedRestrike + r.missedFingerMoves + r.missedEdges + r.missedLetGo;
+  std::snprintf(buf, sizeof buf,
+                "  keys not down        %6ld key-frames of %ld (%.1f %%): struck again %ld, finger moves on %ld,\n"
+                "                       onset/offset edges %ld, let go early %ld\n",
+                missed, r.keyFramesExpected, r.keyFramesExpected ? 100.0 * missed / r.keyFramesExpected : 0.0,
+                r.missedRestrike, r.missedFingerMoves, r.missedEdges, r.missedLetGo);
+  s += buf;
   auto list = [&](const char* what, const std::vector<std::string>& v) {
     for (const std::string& x : v) s += std::string("  ") + what + ": " + x + "\n";
   };
@@ -100,6 +114,7 @@ std::string checkText(const MotionCheckReport& r) {
   list("collision", r.collisionExamples);
   list("accidental", r.accidentalExamples);
   list("fast", r.fastNotes);
+  list("let go early", r.letGoNotes);
   return s;
 }
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
+#include <limits>
+#include <map>
 #include <set>
 
 #include "music/pitch.h"
@@ -151,6 +153,32 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
     }
     return false;
   };
+  // Per note: the next onset of the same finger (same hand) and of the same key (notes struck
+  // together do not count), for the causes of missed key-frames.
+  const std::size_t nn = piece.notes.size();
+  std::vector<double> nextOfFinger(nn, std::numeric_limits<double>::infinity()), nextOfKey = nextOfFinger;
+  {
+    std::vector<int> order(nn);
+    for (std::size_t i = 0; i < nn; ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return piece.notes[a].onsetSec < piece.notes[b].onsetSec; });
+    std::map<std::pair<int, int>, std::vector<int>> byFinger;
+    std::map<int, std::vector<int>> byKey;
+    for (int i : order) {
+      const Note& n = piece.notes[i];
+      byFinger[{static_cast<int>(n.hand), fingers[i]}].push_back(i);
+      byKey[n.pitch].push_back(i);
+    }
+    auto fill = [&](const std::vector<int>& v, std::vector<double>& next) {
+      for (std::size_t a = 0; a < v.size(); ++a) {
+        std::size_t b = a + 1;
+        while (b < v.size() && piece.notes[v[b]].onsetSec <= piece.notes[v[a]].onsetSec + 1e-6) ++b;
+        next[v[a]] = b < v.size() ? piece.notes[v[b]].onsetSec : std::numeric_limits<double>::infinity();
+      }
+    };
+    for (auto& [k, v] : byFinger) fill(v, nextOfFinger);
+    for (auto& [k, v] : byKey) fill(v, nextOfKey);
+  }
+  std::vector<long> letGoFrames(nn, 0);
   double f1Sum = 0.0, pSum = 0.0, rSum = 0.0;
   for (std::size_t f = 0; f < nf; ++f) {
     std::set<int> down;      // keys pressed by pads
@@ -216,6 +244,22 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
         if ((key.topZMm - pad.z) >= cfg.downShare * key.travelMm) down.insert(k);
       }
     }
+    for (int i : sounding[f]) {
+      const Note& n = piece.notes[i];
+      ++rep.keyFramesExpected;
+      if (down.count(n.pitch)) continue;
+      const double t = motion.frameTimes[f];
+      if (nextOfKey[i] < n.offsetSec + cfg.edgeSec && nextOfKey[i] - t < cfg.fingerMoveSec) {
+        ++rep.missedRestrike;
+      } else if (nextOfFinger[i] < n.offsetSec || nextOfFinger[i] - t < cfg.fingerMoveSec) {
+        ++rep.missedFingerMoves;
+      } else if (t - n.onsetSec < cfg.edgeSec || n.offsetSec - t < cfg.edgeSec) {
+        ++rep.missedEdges;
+      } else {
+        ++rep.missedLetGo;
+        ++letGoFrames[i];
+      }
+    }
     if (down.empty() && expected.empty()) continue;
     int both = 0;
     for (int k : down) both += expected.count(k) ? 1 : 0;
@@ -230,6 +274,24 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
     rep.f1 = f1Sum / rep.framesScored;
     rep.precision = pSum / rep.framesScored;
     rep.recall = rSum / rep.framesScored;
+  }
+
+  {
+    std::vector<int> order;
+    for (std::size_t i = 0; i < nn; ++i) {
+      if (letGoFrames[i] > 0) order.push_back(static_cast<int>(i));
+    }
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return letGoFrames[a] != letGoFrames[b] ? letGoFrames[a] > letGoFrames[b] : a < b;
+    });
+    for (std::size_t k = 0; k < order.size() && k < cfg.heldListed; ++k) {
+      const int i = order[k];
+      const Note& n = piece.notes[i];
+      char buf[128];
+      std::snprintf(buf, sizeof buf, ", %s hand, finger %d, sounds %.2f s: not held for %.2f s", handName(n.hand),
+                    fingers[i], n.offsetSec - n.onsetSec, letGoFrames[i] / motion.fps);
+      rep.letGoNotes.push_back(noteText(piece, i) + buf);
+    }
   }
 
   // --- hand speed ---

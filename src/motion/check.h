@@ -18,6 +18,11 @@ struct MotionCheckConfig {
   double downShare = 0.5;      // frame F1: a key counts as down when pressed this far
   double speedFlagMps = 4.0;   // lateral hand speed flagged above this
   std::size_t maxListed = 20;  // examples kept per kind of problem
+  // Causes of missed key-frames: within edgeSec of a note's onset or offset; within
+  // fingerMoveSec before the note's finger strikes its next note.
+  double edgeSec = 0.02;
+  double fingerMoveSec = 0.06;
+  std::size_t heldListed = 5;  // held notes listed with the most time let go early
 };
 
 struct MotionCheckReport {
@@ -33,6 +38,14 @@ struct MotionCheckReport {
   double precision = 1.0;
   double recall = 1.0;
   int framesScored = 0;
+  // Key-frames missed (a note's key not down in a frame where the note sounds), by cause, first
+  // that applies: the key is struck again soon (it comes up first); the note's finger moves to
+  // its next note (it strikes it within fingerMoveSec, or already while this note sounds); the
+  // note's first or last edgeSec; else the hand moved on and the held key was let go early.
+  long keyFramesExpected = 0;
+  long missedRestrike = 0, missedFingerMoves = 0, missedEdges = 0, missedLetGo = 0;
+  // The notes that lose the most time to being let go early, with the time.
+  std::vector<std::string> letGoNotes;
   // Joints outside their range (frames x joints), finger capsules overlapping (frames x pairs),
   // pads below a key's top over a key the finger is not playing (frames x fingers).
   long jointViolations = 0;

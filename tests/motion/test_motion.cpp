@@ -209,6 +209,61 @@ TEST(Motion, AHeldKeyTheHandMustLeaveIsLetGoNotDragged) {
   EXPECT_LT(r.recall, 0.99);
 }
 
+// The check counts the key-frames the motion misses by cause. Here C4 is held while the hand
+// plays two octaves higher: most misses are C4 let go early, and the count of each frame's keys
+// not down (measured here from the pads) matches the check's total.
+TEST(MotionCheck, MissedKeyFramesAreCountedByCause) {
+  Piece p;
+  auto add = [&](int pitch, double on, double off) {
+    Note n;
+    n.onsetSec = on;
+    n.offsetSec = off;
+    n.pitch = pitch;
+    n.hand = Hand::Right;
+    p.notes.push_back(n);
+  };
+  add(60, 0.5, 3.0);
+  add(84, 1.6, 1.9);
+  add(88, 1.9, 2.2);
+  add(91, 2.2, 2.6);
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  struct {
+    std::vector<int> finger{1, 2, 3, 5};  // the thumb holds C4; the others play above
+  } plan;
+  const Motion m = planMotion(p, plan.finger, kb, hand);
+  const MotionCheckReport r = checkMotion(p, plan.finger, kb, hand, m);
+  long expected = 0, missed = 0;
+  for (std::size_t f = 0; f < m.frameTimes.size(); ++f) {
+    const HandGeometry g = forwardKinematics(hand, Hand::Right, HandPose::fromParams(m.right.frames[f]));
+    for (std::size_t i = 0; i < p.notes.size(); ++i) {
+      const Note& n = p.notes[i];
+      if (m.frameTimes[f] < n.onsetSec - 1e-9 || m.frameTimes[f] >= n.offsetSec) continue;
+      ++expected;
+      const glm::dvec3& pad = g.fingers[plan.finger[i] - 1].padMm;
+      const KeyGeometry& k = kb.key(n.pitch);
+      const bool down = keyUnder(kb, pad.x, pad.y) == n.pitch && k.topZMm - pad.z >= 0.5 * k.travelMm;
+      missed += down ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(r.keyFramesExpected, expected);
+  EXPECT_EQ(r.missedRestrike + r.missedFingerMoves + r.missedEdges + r.missedLetGo, missed);
+  EXPECT_GE(r.missedLetGo, static_cast<long>(1.0 * m.fps));  // away for more than a second
+  EXPECT_EQ(r.missedRestrike, 0);
+  ASSERT_FALSE(r.letGoNotes.empty());
+  EXPECT_EQ(r.letGoNotes[0].rfind("note 0 (C4", 0), 0u) << r.letGoNotes[0];
+}
+
+// A key struck again right after its note ends must come up in between: those misses are the
+// restrike's, none is counted as let go early.
+TEST(MotionCheck, AKeyStruckAgainMissesFramesToTheRestrike) {
+  const Piece p = line({60, 60, 60, 60}, Hand::Right, 0.2);
+  const MotionCheckReport r = planAndCheck(p);
+  EXPECT_GT(r.missedRestrike, 0);
+  EXPECT_EQ(r.missedLetGo, 0);
+  EXPECT_TRUE(r.letGoNotes.empty());
+}
+
 // A triad held and let go as the hand leaps an octave and a half down: the fingers that let go
 // are carried off their keys by the leaving hand, and lift clear of the keys they pass over
 // rather than sweeping across them.
