@@ -1081,11 +1081,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       push(solve(on, pressed, errOn), true);
       for (const Keyframe& kf : holdKeys) push(kf, false);
       // Pressed until just before the release, and at the key top at the release.
-      const double pressedUntil = std::max(on + 0.5 * (off - on), off - cfg.keyDownSec);
+      // (The key passes half its travel on the way up at the offset itself.)
+      const double pressedUntil = std::max(on + 0.5 * (off - on), off - 0.5 * cfg.keyDownSec);
+      const double upAt = std::min(off + 0.5 * cfg.keyDownSec, 0.5 * (off + lift));
       const glm::dvec3 lastHeld = heldTarget(pressedUntil);
       if (pressedUntil > s.keys.back().t + 1e-9) push(solve(pressedUntil, lastHeld, err), false);
       const glm::dvec3 letGo(lastHeld.x, lastHeld.y, key.topZMm + 0.3);
-      if (off > s.keys.back().t + 1e-9 && off < lift - 1e-9) push(solve(off, letGo, err), false);
+      if (upAt > s.keys.back().t + 1e-9 && upAt < lift - 1e-9) push(solve(upAt, letGo, err), false);
       if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, over(lastHeld), err), false);
       // A key the finger does not reach is not held down: the finger comes as near as it can, and
       // keeps clear of the other keys on its way (the check reports the note).

@@ -287,8 +287,8 @@ TEST(Motion, FingersCarriedOffTheirKeysLiftClear) {
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
-// A key comes up at its note's offset: in the first frame after it (at 1000 fps), no pad holds
-// it down (the check's share of the travel), while it is down before the release begins.
+// A key comes up at its note's offset: at 1000 fps, it is down (the check's share of the travel)
+// a millisecond before the offset and up in the first frame after it.
 TEST(Motion, KeysComeUpAtTheirOffsets) {
   const Keyboard kb;
   const HandModel& hand = defaultHandModel();
@@ -312,7 +312,7 @@ TEST(Motion, KeysComeUpAtTheirOffsets) {
   for (const Note& n : p.notes) {
     std::size_t after = 0, before = 0;
     for (std::size_t f = 0; f < m.frameTimes.size(); ++f) {
-      if (m.frameTimes[f] < n.offsetSec - 0.012) before = f;
+      if (m.frameTimes[f] < n.offsetSec - 0.001) before = f;
       if (m.frameTimes[f] > n.offsetSec) {
         after = f;
         break;
