@@ -91,7 +91,7 @@ struct MotionConfig {
   double spreadCoupling = 0.45;
   // Following fingers turn their spread away from a neighbour closer than collisionMarginMm
   // (capsule to capsule), by at most collisionTurnMaxDeg per step.
-  double collisionMarginMm = 2.5;
+  double collisionMarginMm = 2.0;
   double collisionTurnMaxDeg = 15.0;
   // A striking finger makes way too, except within this time of its key being down.
   double collisionFreeSec = 0.006;

@@ -170,7 +170,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, accidental, peak);
   // Guards against losing ground on the whole corpus (the figures of this version: 99.67 %,
-  // 201 colliding finger pairs x frames, 37 accidental presses, out of about 370,000 frames).
+  // 209 colliding finger pairs x frames, 41 accidental presses, out of about 370,000 frames).
   EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.5);
   EXPECT_LE(collisions, 300);
   EXPECT_LE(accidental, 100);
