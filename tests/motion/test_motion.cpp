@@ -42,6 +42,16 @@ Piece line(const std::vector<int>& pitches, Hand hand, double dt, double t0 = 0.
   return p;
 }
 
+// A right-hand note from `on` to `off` (s), added to p.
+void addNote(Piece& p, int pitch, double on, double off) {
+  Note n;
+  n.onsetSec = on;
+  n.offsetSec = off;
+  n.pitch = pitch;
+  n.hand = Hand::Right;
+  p.notes.push_back(n);
+}
+
 MotionCheckReport planAndCheck(const Piece& p, Motion* out = nullptr) {
   const Keyboard kb;
   const HandModel& hand = defaultHandModel();
@@ -186,14 +196,7 @@ TEST(Motion, SpreadRangesAreNarrowedToWhereNeighboursClear) {
 // the finger no longer reaches it, not dragged across other keys while still down.
 TEST(Motion, AHeldKeyTheHandMustLeaveIsLetGoNotDragged) {
   Piece p;
-  auto add = [&](int pitch, double on, double off) {
-    Note n;
-    n.onsetSec = on;
-    n.offsetSec = off;
-    n.pitch = pitch;
-    n.hand = Hand::Right;
-    p.notes.push_back(n);
-  };
+  auto add = [&](int pitch, double on, double off) { addNote(p, pitch, on, off); };
   add(60, 0.5, 3.0);  // C4, held through what follows
   add(64, 0.8, 1.0);
   add(67, 1.0, 1.2);
@@ -214,14 +217,7 @@ TEST(Motion, AHeldKeyTheHandMustLeaveIsLetGoNotDragged) {
 // not down (measured here from the pads) matches the check's total.
 TEST(MotionCheck, MissedKeyFramesAreCountedByCause) {
   Piece p;
-  auto add = [&](int pitch, double on, double off) {
-    Note n;
-    n.onsetSec = on;
-    n.offsetSec = off;
-    n.pitch = pitch;
-    n.hand = Hand::Right;
-    p.notes.push_back(n);
-  };
+  auto add = [&](int pitch, double on, double off) { addNote(p, pitch, on, off); };
   add(60, 0.5, 3.0);
   add(84, 1.6, 1.9);
   add(88, 1.9, 2.2);
@@ -269,14 +265,7 @@ TEST(MotionCheck, AKeyStruckAgainMissesFramesToTheRestrike) {
 // rather than sweeping across them.
 TEST(Motion, FingersCarriedOffTheirKeysLiftClear) {
   Piece p;
-  auto add = [&](int pitch, double on, double off) {
-    Note n;
-    n.onsetSec = on;
-    n.offsetSec = off;
-    n.pitch = pitch;
-    n.hand = Hand::Right;
-    p.notes.push_back(n);
-  };
+  auto add = [&](int pitch, double on, double off) { addNote(p, pitch, on, off); };
   add(65, 0.5, 1.0);  // F4, G4, A4, held to 1.0 s
   add(67, 0.6, 1.0);
   add(69, 0.7, 1.0);
