@@ -1151,26 +1151,27 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   std::vector<std::pair<std::size_t, Corr>> corrs;  // the frames that ask for one, in order
   std::vector<std::array<float, kFingers>> freeAt(nf), gapAt(nf);  // gap: to the finger's key going down
   std::vector<std::array<bool, kFingers>> pinnedAt(nf);
-  // Whether finger f's strokes are for key `key` at time t (windows sorted by start; few overlap).
-  auto ownAt = [&](int f, int key, double t) {
+  // Calls fn(pitch) for each of finger f's stroke windows that holds time t (windows sorted by
+  // start; few overlap, so the latest 16 that start by t), until fn returns true; whether one did.
+  auto anyOwnAt = [&](int f, double t, auto&& fn) {
     const std::vector<OwnKey>& v = ownKeys[f];
     auto it = std::upper_bound(v.begin(), v.end(), t, [](double x, const OwnKey& o) { return x < o.t0; });
     for (int k = 0; k < 16 && it != v.begin(); ++k) {
       --it;
-      if (it->pitch == key && it->t1 >= t) return true;
+      if (it->t1 >= t && fn(it->pitch)) return true;
     }
     return false;
   };
+  // Whether finger f's strokes are for key `key` at time t.
+  auto ownAt = [&](int f, int key, double t) { return anyOwnAt(f, t, [&](int pitch) { return pitch == key; }); };
   // How far finger f's pad lies outside the nearest of the keys its strokes are for at time t
   // (infinite where no stroke window holds t).
   auto offOwnKeyMm = [&](int f, const glm::dvec3& pad, double t) {
-    const std::vector<OwnKey>& v = ownKeys[f];
-    auto it = std::upper_bound(v.begin(), v.end(), t, [](double x, const OwnKey& o) { return x < o.t0; });
     double best = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 16 && it != v.begin(); ++k) {
-      --it;
-      if (it->t1 >= t) best = std::min(best, outsideKeyMm(kb, kb.key(it->pitch), pad));
-    }
+    anyOwnAt(f, t, [&](int pitch) {
+      best = std::min(best, outsideKeyMm(kb, kb.key(pitch), pad));
+      return false;
+    });
     return best;
   };
   for (std::size_t fi = 0; fi < nf; ++fi) {

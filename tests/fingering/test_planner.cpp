@@ -406,14 +406,8 @@ TEST(Planner, AFingerLeavingASoundingNoteCostsPerSecondCutShort) {
   const HandModel& hand = defaultHandModel();
   auto chordsFor = [](double firstOffset) {
     Piece p;
-    for (auto [pitch, on, off] : {std::tuple{60, 0.0, firstOffset}, std::tuple{64, 0.5, 1.0}}) {
-      Note n;
-      n.pitch = pitch;
-      n.onsetSec = on;
-      n.offsetSec = off;
-      n.hand = Hand::Right;
-      p.notes.push_back(n);
-    }
+    test::addNote(p, 60, 0.0, firstOffset);
+    test::addNote(p, 64, 0.5, 1.0);
     return buildLineChords(p, Hand::Right, Keyboard());
   };
   ChordState s1, s2, s3;

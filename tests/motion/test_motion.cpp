@@ -5,6 +5,7 @@
 #include "fingering/planner.h"
 #include "motion/check.h"
 #include "motion/motion.h"
+#include "test_support.h"
 
 namespace kenban {
 namespace {
@@ -40,16 +41,6 @@ Piece line(const std::vector<int>& pitches, Hand hand, double dt, double t0 = 0.
     p.notes.push_back(n);
   }
   return p;
-}
-
-// A right-hand note from `on` to `off` (s), added to p.
-void addNote(Piece& p, int pitch, double on, double off) {
-  Note n;
-  n.onsetSec = on;
-  n.offsetSec = off;
-  n.pitch = pitch;
-  n.hand = Hand::Right;
-  p.notes.push_back(n);
 }
 
 MotionCheckReport planAndCheck(const Piece& p, Motion* out = nullptr) {
@@ -196,13 +187,12 @@ TEST(Motion, SpreadRangesAreNarrowedToWhereNeighboursClear) {
 // the finger no longer reaches it, not dragged across other keys while still down.
 TEST(Motion, AHeldKeyTheHandMustLeaveIsLetGoNotDragged) {
   Piece p;
-  auto add = [&](int pitch, double on, double off) { addNote(p, pitch, on, off); };
-  add(60, 0.5, 3.0);  // C4, held through what follows
-  add(64, 0.8, 1.0);
-  add(67, 1.0, 1.2);
-  add(84, 1.6, 1.9);  // two octaves above the held key
-  add(88, 1.9, 2.2);
-  add(91, 2.2, 2.6);
+  test::addNote(p, 60, 0.5, 3.0);  // C4, held through what follows
+  test::addNote(p, 64, 0.8, 1.0);
+  test::addNote(p, 67, 1.0, 1.2);
+  test::addNote(p, 84, 1.6, 1.9);  // two octaves above the held key
+  test::addNote(p, 88, 1.9, 2.2);
+  test::addNote(p, 91, 2.2, 2.6);
   Motion m;
   const MotionCheckReport r = planAndCheck(p, &m);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
@@ -217,11 +207,10 @@ TEST(Motion, AHeldKeyTheHandMustLeaveIsLetGoNotDragged) {
 // not down (measured here from the pads) matches the check's total.
 TEST(MotionCheck, MissedKeyFramesAreCountedByCause) {
   Piece p;
-  auto add = [&](int pitch, double on, double off) { addNote(p, pitch, on, off); };
-  add(60, 0.5, 3.0);
-  add(84, 1.6, 1.9);
-  add(88, 1.9, 2.2);
-  add(91, 2.2, 2.6);
+  test::addNote(p, 60, 0.5, 3.0);
+  test::addNote(p, 84, 1.6, 1.9);
+  test::addNote(p, 88, 1.9, 2.2);
+  test::addNote(p, 91, 2.2, 2.6);
   const Keyboard kb;
   const HandModel& hand = defaultHandModel();
   struct {
@@ -265,12 +254,11 @@ TEST(MotionCheck, AKeyStruckAgainMissesFramesToTheRestrike) {
 // rather than sweeping across them.
 TEST(Motion, FingersCarriedOffTheirKeysLiftClear) {
   Piece p;
-  auto add = [&](int pitch, double on, double off) { addNote(p, pitch, on, off); };
-  add(65, 0.5, 1.0);  // F4, G4, A4, held to 1.0 s
-  add(67, 0.6, 1.0);
-  add(69, 0.7, 1.0);
-  add(46, 1.08, 1.38);  // Bb2 80 ms later
-  add(48, 1.38, 1.68);
+  test::addNote(p, 65, 0.5, 1.0);  // F4, G4, A4, held to 1.0 s
+  test::addNote(p, 67, 0.6, 1.0);
+  test::addNote(p, 69, 0.7, 1.0);
+  test::addNote(p, 46, 1.08, 1.38);  // Bb2 80 ms later
+  test::addNote(p, 48, 1.38, 1.68);
   const MotionCheckReport r = planAndCheck(p);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);

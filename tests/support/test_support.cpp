@@ -78,4 +78,13 @@ ShellResult runShell(const std::string& commandLine) {
   return r;
 }
 
+void addNote(Piece& p, int pitch, double on, double off, Hand hand) {
+  Note n;
+  n.pitch = pitch;
+  n.onsetSec = on;
+  n.offsetSec = off;
+  n.hand = hand;
+  p.notes.push_back(n);
+}
+
 }  // namespace kenban::test

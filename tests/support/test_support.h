@@ -40,6 +40,9 @@ Piece stripped(const Piece& p);
 // Share of notes (same order, same count) with the same hand; 0 when the counts differ.
 double handAgreement(const Piece& a, const Piece& b);
 
+// Adds a note of `pitch` from `on` to `off` (s) in `hand` to p.
+void addNote(Piece& p, int pitch, double on, double off, Hand hand = Hand::Right);
+
 }  // namespace kenban::test
 
 // Skips the current test when the corpus is absent, else binds `dir` to it.
