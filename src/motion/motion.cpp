@@ -585,6 +585,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   for (int f = 0; f < kFingers; ++f) padForward[f] = refPad[f].y;
 
   WristPath w;
+  const SettleOptions settle{cfg.settleSec, cfg.settleMmPerSec};
   w.rampSec = cfg.leadSec;
   w.thumbRollDeg = cfg.thumbRollDeg;
 
@@ -633,7 +634,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
 
   // Front-back, strike points, then lateral, then height.
   std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, cfg.depth, padForward);
-  w.y = ContainedSpline(earlyRelease(depthRanges, cfg));
+  w.y = ContainedSpline(earlyRelease(depthRanges, cfg), settle);
   std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward);
   // While a chord is held its pads stay where they struck, so the wrist keeps near where it
   // stood then (within holdSlackMm of each pad's reach), not anywhere the keys' depth allows: a
@@ -659,7 +660,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       tight.push_back(c);
     }
     depthRanges = std::move(tight);
-    w.y = ContainedSpline(earlyRelease(depthRanges, cfg));
+    w.y = ContainedSpline(earlyRelease(depthRanges, cfg), settle);
     sp = strikePoints(piece, fing, side, kb, w.y, padForward);
   }
   std::vector<double> strikeX(piece.notes.size(), 0.0);
@@ -779,7 +780,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (const IntervalConstraint& c : depthRanges) {
         if (c.note < 0 || !moved[c.note]) ys.push_back(c);
       }
-      w.y = ContainedSpline(earlyRelease(std::move(ys), cfg));
+      w.y = ContainedSpline(earlyRelease(std::move(ys), cfg), settle);
       const std::vector<StrikePoint> sp2 = strikePoints(piece, fing, side, kb, w.y, padForward);
       for (int i : notes) {
         if (chordOf[i] < 0 || !replaced[chordOf[i]]) sp[i] = sp2[i];
@@ -794,7 +795,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       c.hi -= shift;
       xs.push_back(c);
     }
-    w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec));
+    w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec), settle);
     // The hand faces the keyboard square (within yawFreeDeg) at every other chord and note.
     if (!yawAt.empty()) {
       std::vector<char> turned(chords.size(), 0);

@@ -68,6 +68,11 @@ struct MotionConfig {
   // and the hand moves (checked every 10 ms, or every 4 ms and more where the wrist moves fast).
   double holdStepSec = 0.05;
   double holdMoveMm = 2.0;
+  // The wrist stays where it is while its ranges let it, and moves on this long before it must
+  // be elsewhere (longer for a long way: at most settleMmPerSec), rather than drifting across a
+  // held chord's range from its strike on (ContainedSpline's settling; lateral and front-back).
+  double settleSec = 0.10;
+  double settleMmPerSec = 1500.0;
   // The hand may leave a held note's range this long before the note's release.
   double handLeavesSec = 0.025;
   // ... and sooner before a leap: early enough to cover it at this lateral speed (mm/s).

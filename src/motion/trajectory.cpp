@@ -268,10 +268,33 @@ void monotoneSlopes(const std::vector<double>& t, const std::vector<double>& x,
   }
 }
 
+// Keeps each knot's value until the move to the next must begin (see SettleOptions).
+void settleSteps(const SettleOptions& settle, std::vector<double>& t, std::vector<double>& x) {
+  std::vector<double> nt, nx;
+  nt.reserve(t.size());
+  nx.reserve(x.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (i > 0) {
+      const double dx = std::abs(x[i] - x[i - 1]);
+      double move = settle.moveSec;
+      if (settle.speedPerSec > 0.0) move = std::max(move, dx / settle.speedPerSec);
+      if (dx > 0.0 && t[i] - t[i - 1] > move) {
+        nt.push_back(t[i] - move);
+        nx.push_back(x[i - 1]);
+      }
+    }
+    nt.push_back(t[i]);
+    nx.push_back(x[i]);
+  }
+  t.swap(nt);
+  x.swap(nx);
+}
+
 }  // namespace
 
 // --- the spline --------------------------------------------------------------------------------
-ContainedSpline::ContainedSpline(std::span<const IntervalConstraint> constraints) {
+ContainedSpline::ContainedSpline(std::span<const IntervalConstraint> constraints,
+                                 const SettleOptions& settle) {
   for ([[maybe_unused]] const IntervalConstraint& c : constraints) {
     assert(c.t0 <= c.t1 && c.lo <= c.hi && "IntervalConstraint needs t0 <= t1 and lo <= hi");
   }
@@ -291,6 +314,7 @@ ContainedSpline::ContainedSpline(std::span<const IntervalConstraint> constraints
   Funnel funnel(t_, lo, hi, x_);
   for (int i = 0; i < static_cast<int>(t_.size()); ++i) funnel.addGate(i);
   funnel.finish();
+  if (settle.moveSec > 0.0) settleSteps(settle, t_, x_);
   monotoneSlopes(t_, x_, m_);
 }
 

@@ -42,11 +42,24 @@ struct IntervalConstraint {
 // the string bends only there. Where one constant fits the whole corridor, the curve is that
 // constant, in the middle of the common range. No constraints: value() is 0 everywhere.
 // Cost: O(n log n) to build for n constraints, O(log n) per value() or slope().
+//
+// Settling (optional): a string that crosses a long stretch of one unchanging corridor in a
+// straight line drifts all the way; a hand that holds a chord stays where it struck and moves
+// on shortly before the next notes instead. With settle.moveSec > 0, a knot step longer than its
+// move time, max(moveSec, |dx| / speedPerSec), keeps the first value until that long before the
+// second knot (one more knot there). Both knots lie in the corridor between them (the active
+// constraints do not change between knots), so the curve stays contained.
+struct SettleOptions {
+  double moveSec = 0.0;      // 0: no settling (the taut string as it is)
+  double speedPerSec = 0.0;  // the move takes at least |dx| / this (0: no such bound)
+};
+
 class ContainedSpline {
  public:
   ContainedSpline() = default;
   // Constraints in any order; lo <= hi and t0 <= t1 for each (asserted).
-  explicit ContainedSpline(std::span<const IntervalConstraint> constraints);
+  explicit ContainedSpline(std::span<const IntervalConstraint> constraints,
+                           const SettleOptions& settle = {});
 
   double value(double t) const;       // constant before the first and after the last knot
   double slope(double t) const;       // dx/dt

@@ -380,6 +380,29 @@ TEST(Motion, AHeldDyadKeepsItsKeysDown) {
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
+// A chord held long before a note the hand cannot reach with it (the right hand's F6-Ab6 with
+// the index and middle finger, then Ab5 with the thumb, as at the end of Clair de lune): the hand
+// stays where it struck and keeps both keys down until shortly before it must move on, instead
+// of drifting across the chord's range from the strike on, which pulls the middle finger off
+// its black key seconds early.
+TEST(Motion, AHeldChordStaysUntilTheHandMustMoveOn) {
+  Piece p;
+  p.notes = {note(89, Hand::Right, 0.5, 5.8), note(92, Hand::Right, 0.5, 5.8), note(80, Hand::Right, 5.3, 6.0)};
+  const std::vector<int> fingers = {2, 3, 1};
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  // Both keys down from the onset to within a fifth of a second of the thumb's note.
+  const int want = static_cast<int>((5.3 - 0.5 - 0.2) * m.fps);
+  EXPECT_GE(framesPressed(m, Hand::Right, 2, 89, 0.5), want);
+  EXPECT_GE(framesPressed(m, Hand::Right, 3, 92, 0.5), want);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  // Unsettled, the wrist drifts toward the thumb's note and the middle finger loses Ab6.
+  MotionConfig drift;
+  drift.settleSec = 0.0;
+  EXPECT_LT(framesPressed(planFingered(p, fingers, drift).m, Hand::Right, 3, 92, 0.5), want);
+}
+
 // A key struck again while its note still sounds (overlapping notes of one pitch, as performed
 // MIDI has them), by another finger: the first finger lets go before the second comes down, so
 // that never are two pads pressing one key.

@@ -125,6 +125,9 @@ struct Walk {
   }
 };
 
+// Settling as the motion uses it (MotionConfig::settleSec, settleMmPerSec).
+constexpr SettleOptions kSettled{0.10, 1500.0};
+
 std::vector<IntervalConstraint> randomFeasible(std::mt19937& rng, int n, double spanSec) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   Walk w;
@@ -208,9 +211,9 @@ TEST(ContainedSpline, TheStringIsTautBetweenGivenInstants) {
 
 TEST(ContainedSpline, RandomFeasibleCorridorsAreContainedEverywhere) {
   std::mt19937 rng(11);
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 600; ++trial) {
     const auto cs = randomFeasible(rng, 1 + trial % 60, 10.0);
-    const ContainedSpline s(cs);
+    const ContainedSpline s(cs, trial % 2 ? kSettled : SettleOptions{});
     ASSERT_TRUE(s.conflicts().empty()) << "trial " << trial;
     for (const auto& c : cs) {
       const int samples = c.t1 > c.t0 ? 200 : 1;
@@ -251,9 +254,9 @@ TEST(ContainedSpline, KnotsAreTheGatesAndNoPieceOvershoots) {
 
 TEST(ContainedSpline, ValueAndSlopeAreContinuousAtKnots) {
   std::mt19937 rng(13);
-  for (int trial = 0; trial < 100; ++trial) {
+  for (int trial = 0; trial < 200; ++trial) {
     const auto cs = randomFeasible(rng, 30, 8.0);
-    const ContainedSpline s(cs);
+    const ContainedSpline s(cs, trial % 2 ? kSettled : SettleOptions{});
     const auto& kt = s.knotTimes();
     const auto& kx = s.knotValues();
     for (std::size_t i = 0; i < kt.size(); ++i) {
@@ -285,9 +288,9 @@ TEST(ContainedSpline, ValueAndSlopeAreContinuousAtKnots) {
 
 TEST(ContainedSpline, TravelIsTheLeastAnyContainedPathCanHave) {
   std::mt19937 rng(14);
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 600; ++trial) {
     const auto cs = randomFeasible(rng, 1 + trial % 50, 10.0);
-    const ContainedSpline s(cs);
+    const ContainedSpline s(cs, trial % 2 ? kSettled : SettleOptions{});
     // Total variation of the curve, sampled densely (monotone pieces: the knots' variation).
     double tv = 0.0, prev = s.value(-1.0);
     const double end = s.knotTimes().empty() ? 0.0 : s.knotTimes().back();
@@ -315,6 +318,31 @@ TEST(ContainedSpline, TheStringIsAsShortAsTheGridShortestPath) {
     EXPECT_LE(string, grid + 1e-9) << "trial " << trial;
     EXPECT_GE(string, grid - 1e-3 * (1.0 + grid)) << "trial " << trial;
   }
+}
+
+TEST(ContainedSpline, SettledTheCurveStaysUntilItMustMove) {
+  // A held band, then a far instant: the string crosses the band in a straight line from the
+  // start; settled, it keeps its first value until the move's time before the band's end.
+  const std::vector<IntervalConstraint> cs = {at(0.0, 0.0, 10.0), held(0.0, 5.0, 0.0, 40.0),
+                                              at(5.2, 100.0, 110.0)};
+  const ContainedSpline taut(cs);
+  const ContainedSpline settled(cs, {0.1, 200.0});
+  EXPECT_GT(taut.value(2.5), taut.value(0.0) + 2.0);  // drifting
+  EXPECT_EQ(taut.knotTimes(), (std::vector<double>{0.0, 5.0, 5.2}));
+  // Knots: the string's, and where each step's move begins: 30 mm at 200 mm/s (0.15 s, more
+  // than the 0.1 s minimum), then 60 mm taking longer than the 0.2 s there are: no new knot.
+  ASSERT_EQ(settled.knotTimes().size(), 4u);
+  EXPECT_NEAR(settled.knotTimes()[1], 4.85, 1e-12);
+  for (double t = -1.0; t <= 4.85; t += 0.01) {
+    EXPECT_DOUBLE_EQ(settled.value(t), taut.value(0.0)) << t;
+    EXPECT_EQ(settled.slope(t), 0.0) << t;
+  }
+  EXPECT_DOUBLE_EQ(settled.value(5.0), taut.value(5.0));
+  EXPECT_DOUBLE_EQ(settled.value(5.2), taut.value(5.2));
+  for (double t = 4.85; t <= 5.2; t += 0.001) EXPECT_GE(settled.slope(t), 0.0) << t;
+  // The same travel: settling changes when the curve moves, not how far.
+  EXPECT_NEAR(std::abs(settled.value(5.0) - settled.value(0.0)) + std::abs(settled.value(5.2) - settled.value(5.0)),
+              std::abs(taut.value(5.0) - taut.value(0.0)) + std::abs(taut.value(5.2) - taut.value(5.0)), kTol);
 }
 
 TEST(ContainedSpline, ACorridorThatAllowsStandingStillGivesAConstant) {
