@@ -795,6 +795,117 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       c.hi -= shift;
       xs.push_back(c);
     }
+    // Notes struck while others of the hand are held (other fingers, other keys, at least
+    // keepHeldMinSec longer), where the ranges so far have no common part: where the inverse
+    // kinematics reaches the new notes and the held keys together (level, turned 8 degrees
+    // either way, then 10 and 20 mm lower), the wrist keeps within that range until the first
+    // of them ends, turned as found. The per-finger reach model alone would let the held keys
+    // go. The held keys are reached at their strike points, a little deeper than they may be
+    // held (holdPressFraction).
+    if (cfg.keepHeld) {
+      // Each chord's lateral range so far (the intersection of its constraints): where a held
+      // note's range and the new chord's have a common part, the path keeps both already.
+      constexpr double kInf = std::numeric_limits<double>::infinity();
+      std::vector<std::pair<double, double>> noteRange(piece.notes.size(), {-kInf, kInf});
+      for (const IntervalConstraint& c : xs) {
+        if (c.note < 0) continue;
+        auto& r = noteRange[static_cast<std::size_t>(c.note)];
+        r = {std::max(r.first, c.lo), std::min(r.second, c.hi)};
+      }
+      std::vector<std::pair<double, double>> chordRange(chords.size(), {-kInf, kInf});
+      for (std::size_t ci = 0; ci < chords.size(); ++ci) {
+        for (int i : chords[ci].notes) {
+          auto& r = chordRange[ci];
+          r = {std::max(r.first, noteRange[i].first), std::min(r.second, noteRange[i].second)};
+        }
+      }
+      std::vector<int> live;  // notes struck before the current chord, not yet released
+      std::size_t next = 0;
+      std::vector<int> byOnset(notes.begin(), notes.end());
+      std::stable_sort(byOnset.begin(), byOnset.end(), [&](int a, int b) {
+        return piece.notes[a].onsetSec < piece.notes[b].onsetSec;
+      });
+      for (std::size_t ci = 0; ci < chords.size(); ++ci) {
+        const double on = chords[ci].onsetSec;
+        for (; next < byOnset.size() && piece.notes[byOnset[next]].onsetSec < on - kChordWindowSec; ++next) {
+          live.push_back(byOnset[next]);
+        }
+        std::erase_if(live, [&](int i) { return piece.notes[i].offsetSec < on + cfg.keepHeldMinSec; });
+        if (live.empty()) continue;
+        std::vector<int> all;
+        unsigned usedFingers = 0;
+        for (int i : chords[ci].notes) {
+          if (fing[i] != 0) all.push_back(i), usedFingers |= 1u << fing[i];
+        }
+        if (all.empty()) continue;
+        const std::size_t own = all.size();
+        std::pair<double, double> common = chordRange[ci];
+        for (int i : live) {
+          if (usedFingers & (1u << fing[i])) continue;
+          bool samePitch = false;
+          for (int j : all) samePitch |= piece.notes[j].pitch == piece.notes[i].pitch;
+          if (samePitch) continue;
+          usedFingers |= 1u << fing[i];
+          all.push_back(i);
+          if (chordOf[i] >= 0) {
+            const auto& r = chordRange[static_cast<std::size_t>(chordOf[i])];
+            common = {std::max(common.first, r.first), std::min(common.second, r.second)};
+          }
+        }
+        if (all.size() == own || common.first <= common.second) continue;
+        std::vector<glm::dvec3> targets;
+        double zProbe = std::numeric_limits<double>::infinity(), x0 = 0.0, offMin = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < all.size(); ++k) {
+          const int i = all[k];
+          const KeyGeometry& key = kb.key(piece.notes[i].pitch);
+          const double press = k < own ? cfg.pressFraction : cfg.holdPressFraction + 0.05;
+          targets.emplace_back(sp[i].xMm, sp[i].yMm, key.topZMm - press * key.travelMm);
+          zProbe = std::min(zProbe, targets.back().z - refPad[fing[i] - 1].z + cfg.reachProbeDownMm);
+          x0 += (targets.back().x - refPad[fing[i] - 1].x) / static_cast<double>(all.size());
+          offMin = std::min(offMin, piece.notes[i].offsetSec);
+        }
+        HandPose p = poseAt(w, on, hand);
+        double drop = 0.0;
+        auto reaches = [&](double x) {
+          p.rootMm = glm::dvec3(x, w.y.value(on), zProbe - drop);
+          for (std::size_t k = 0; k < all.size(); ++k) {
+            if (!reachesStrike(hand, side, p, fing[all[k]] - 1, targets[k])) return false;
+          }
+          return true;
+        };
+        double xf = 0.0;
+        bool found = false;
+        // Level first, then turned a little about the vertical, then lower (a stretch flattens
+        // the hand).
+        constexpr double kHeldYaws[] = {0.0, 8.0, -8.0};
+        for (int attempt = 0; attempt < 9 && !found; ++attempt) {
+          drop = 10.0 * (attempt / 3);
+          p.yawDeg = kHeldYaws[attempt % 3];
+          for (int k = 0; k <= 12 && !found; ++k) {
+            for (double sgnK : {1.0, -1.0}) {
+              if (k == 0 && sgnK < 0) continue;
+              if (reaches(x0 + sgnK * 5.0 * k)) {
+                xf = x0 + sgnK * 5.0 * k;
+                found = true;
+                break;
+              }
+            }
+          }
+        }
+        if (!found) continue;
+        double loBad = xf - 100.0, loGood = xf, hiGood = xf, hiBad = xf + 100.0;
+        for (int it = 0; it < 6; ++it) {
+          const double m1 = 0.5 * (loBad + loGood);
+          (reaches(m1) ? loGood : loBad) = m1;
+          const double m2 = 0.5 * (hiGood + hiBad);
+          (reaches(m2) ? hiGood : hiBad) = m2;
+        }
+        double lo = loGood + 1.0, hi = hiGood - 1.0;
+        if (lo > hi) lo = hi = xf;
+        xs.push_back({on, std::max(on, offMin), lo, hi, all.front()});
+        if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, offMin), p.yawDeg, p.yawDeg, all.front()});
+      }
+    }
     w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec), settle);
     // The hand faces the keyboard square (within yawFreeDeg) at every other chord and note.
     if (!yawAt.empty()) {

@@ -62,6 +62,10 @@ struct MotionConfig {
   // below its rest height) that the lateral ranges use.
   double lateralReachShare = 0.7;
   double reachProbeDownMm = 8.0;
+  // Notes struck while others are held at least keepHeldMinSec longer: the wrist keeps where the
+  // held keys are reached too, where there is such a place.
+  bool keepHeld = true;
+  double keepHeldMinSec = 0.05;
   // While a chord is held, the wrist keeps within this of where each pad struck (front-back).
   double holdSlackMm = 4.0;
   // Long notes: the striking finger's posture is solved again this often while the key is held

@@ -403,6 +403,28 @@ TEST(Motion, AHeldChordStaysUntilTheHandMustMoveOn) {
   EXPECT_LT(framesPressed(planFingered(p, fingers, drift).m, Hand::Right, 3, 92, 0.5), want);
 }
 
+// Notes played while others are held, where the per-finger reach model sees no common hand
+// position but the hand can reach them all turned and flattened a little (Clair de lune's right
+// hand: F#4 and Bb4 held with the thumb and index while the ring and little fingers play Eb5,
+// F5, Eb5): the held keys stay down.
+TEST(Motion, HeldKeysStayDownWhereTheHandReachesTheNewNotesToo) {
+  Piece p;
+  p.notes = {note(66, Hand::Right, 0.5, 3.8), note(70, Hand::Right, 0.5, 3.8), note(75, Hand::Right, 0.5, 0.9),
+             note(77, Hand::Right, 0.9, 1.3), note(75, Hand::Right, 1.3, 4.2)};
+  const std::vector<int> fingers = {1, 2, 4, 5, 4};
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  const int want = static_cast<int>((3.8 - 0.5 - 0.2) * m.fps);
+  EXPECT_GE(framesPressed(m, Hand::Right, 1, 66, 0.5), want);
+  EXPECT_GE(framesPressed(m, Hand::Right, 2, 70, 0.5), want);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  // By the reach model alone the thumb lets F#4 go at F5.
+  MotionConfig modelOnly;
+  modelOnly.keepHeld = false;
+  EXPECT_LT(framesPressed(planFingered(p, fingers, modelOnly).m, Hand::Right, 1, 66, 0.5), want);
+}
+
 // A key struck again while its note still sounds (overlapping notes of one pitch, as performed
 // MIDI has them), by another finger: the first finger lets go before the second comes down, so
 // that never are two pads pressing one key.
