@@ -479,6 +479,7 @@ std::vector<IntervalConstraint> depthConstraints(const Piece& piece, std::span<c
   // Per note: the strike and hold ranges near the ideal (level 0) and anywhere on the key (1).
   std::array<std::vector<std::pair<int, Range>>, 2> strike, hold;
   std::vector<std::pair<int, int>> onKeys;
+  std::vector<std::pair<double, Range>> held;  // earlier chords' hold ranges: (end, range)
   const double s = model.slackMm;
   forEachFingeredChord(piece, fingers, side, [&](const std::vector<std::pair<int, int>>& notes) {
     for (int level = 0; level < 2; ++level) strike[level].clear(), hold[level].clear();
@@ -498,11 +499,23 @@ std::vector<IntervalConstraint> depthConstraints(const Piece& piece, std::span<c
     }
     if (onKeys.empty()) return;
     const auto [t0, t1] = chordSpan(piece, onKeys);
-    // A chord whose fingers cannot all strike near their ideals strikes anywhere on its keys.
+    // A chord whose fingers cannot all strike near their ideals strikes anywhere on its keys;
+    // so does one that could strike near them only by letting go of keys still held (the held
+    // chords' hold ranges, where those have a common part, which the keys' whole ranges meet).
     const Range nearCommon = commonRange(strike[0]);
-    const int level = nearCommon.lo <= nearCommon.hi ? 0 : 1;
+    bool anywhere = nearCommon.lo > nearCommon.hi;
+    std::erase_if(held, [&](const std::pair<double, Range>& h) { return h.first <= t0; });
+    if (!anywhere && !held.empty()) {
+      Range keep{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+      for (const auto& [end, r] : held) keep = {std::max(keep.lo, r.lo), std::min(keep.hi, r.hi)};
+      const auto meets = [&](const Range& r) { return std::max(r.lo, keep.lo) <= std::min(r.hi, keep.hi); };
+      anywhere = keep.lo <= keep.hi && !meets(nearCommon) && meets(commonRange(strike[1]));
+    }
+    const int level = anywhere ? 1 : 0;
     appendChordConstraint(out, t0, t0, strike[level]);
     appendChordConstraint(out, t0, t1, hold[level]);
+    const Range h = commonRange(hold[level]);
+    if (h.lo <= h.hi) held.emplace_back(t1, h);
   });
   assert(inStartOrder(out));
   return out;

@@ -112,6 +112,8 @@ std::vector<IntervalConstraint> lateralConstraints(const Piece& piece, std::span
 // fingers cannot all strike near their ideals together strikes anywhere on its keys instead (the
 // pad window [p - slack, p + slack] above becomes [front, back], for the strike and the hold),
 // and where even that has nothing in common it splits per note as the lateral constraints do.
+// So does a chord struck while earlier chords are held, where near its ideals it would leave
+// their hold ranges (those having a common part) and anywhere on its keys it would not.
 // Notes outside the keyboard get no constraint.
 struct DepthModel {
   std::array<double, kFingers> idealDepthMm{25.0, 45.0, 50.0, 45.0, 40.0};

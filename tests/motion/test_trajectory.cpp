@@ -643,6 +643,38 @@ TEST(DepthConstraints, AChordThatCannotStrikeNearItsIdealsStrikesAnywhereOnItsKe
   EXPECT_FALSE(ContainedSpline(c).conflicts().empty());
 }
 
+TEST(DepthConstraints, ANoteStruckUnderHeldBlackKeysStrikesAnywhereOnItsKey) {
+  // Ring and little finger hold D#4 and F#4 (black: the wrist forward); the index then plays B3
+  // (white). Near its ideal the index would pull the wrist back off the held keys; anywhere on
+  // its key it meets their hold range.
+  const Keyboard kb;
+  const DepthModel model;
+  auto mk = [](int pitch, double on, double off) {
+    Note n;
+    n.pitch = pitch;
+    n.onsetSec = on;
+    n.offsetSec = off;
+    n.hand = Hand::Right;
+    return n;
+  };
+  Piece p;
+  p.notes = {mk(63, 0.0, 3.0), mk(66, 0.0, 3.0), mk(59, 1.0, 1.5)};
+  const auto cs = depthConstraints(p, std::vector<int>{4, 5, 2}, Hand::Right, kb, model, kPadForwardMm);
+  ASSERT_EQ(cs.size(), 4u);
+  const KeyGeometry& b = kb.key(59);
+  EXPECT_EQ(cs[2].t0, 1.0);
+  EXPECT_DOUBLE_EQ(cs[2].lo, b.depthFrontMm - 165.0);
+  EXPECT_DOUBLE_EQ(cs[2].hi, b.depthBackMm - 165.0);
+  EXPECT_LE(std::max(cs[2].lo, cs[1].lo), std::min(cs[2].hi, cs[1].hi));  // meets the hold
+  // Alone (nothing held), it strikes near its ideal, which misses the hold range.
+  Piece alone;
+  alone.notes = {mk(59, 1.0, 1.5)};
+  const auto a = depthConstraints(alone, std::vector<int>{2}, Hand::Right, kb, model, kPadForwardMm);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_DOUBLE_EQ(a[0].lo, 45.0 - model.slackMm - 165.0);
+  EXPECT_GT(std::max(a[0].lo, cs[1].lo), std::min(a[0].hi, cs[1].hi));
+}
+
 TEST(StrikePoints, BeyondTheWideFrontPartAWhiteKeyIsStruckOnItsNarrowPart) {
   const Keyboard kb;
   // C4, D4, F4, G4, B4: the narrow part against the left edge, between two black keys, ...
