@@ -148,6 +148,34 @@ std::vector<IntervalConstraint> earlyRelease(std::vector<IntervalConstraint> cs,
   return cs;
 }
 
+// The first wrist x where `reaches` holds, outward from x0 in 5 mm steps either way (up to
+// 60 mm), or none.
+template <class Reaches>
+std::optional<double> firstReaching(double x0, Reaches&& reaches) {
+  for (int k = 0; k <= 12; ++k) {
+    for (double sgnK : {1.0, -1.0}) {
+      if (k == 0 && sgnK < 0) continue;
+      if (reaches(x0 + sgnK * 5.0 * k)) return x0 + sgnK * 5.0 * k;
+    }
+  }
+  return std::nullopt;
+}
+
+// The range about xf (where `reaches` holds) over which it holds, each edge bisected to within
+// 100 / 64 mm and taken 1 mm inside (xf alone where that leaves nothing).
+template <class Reaches>
+std::pair<double, double> reachingRange(double xf, Reaches&& reaches) {
+  double loBad = xf - 100.0, loGood = xf, hiGood = xf, hiBad = xf + 100.0;
+  for (int it = 0; it < 6; ++it) {
+    const double m1 = 0.5 * (loBad + loGood);
+    (reaches(m1) ? loGood : loBad) = m1;
+    const double m2 = 0.5 * (hiGood + hiBad);
+    (reaches(m2) ? hiGood : hiBad) = m2;
+  }
+  const double lo = loGood + 1.0, hi = hiGood - 1.0;
+  return lo > hi ? std::pair{xf, xf} : std::pair{lo, hi};
+}
+
 std::string describe(const Piece& piece, int n) {
   const Note& x = piece.notes[n];
   char buf[64];
@@ -739,16 +767,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           shiftTargets(variant);
           if (targets == before) continue;  // nothing to move (no thumb, keys' fronts reached)
         }
-        for (int k = 0; k <= 12 && !found; ++k) {
-          for (double sgnK : {1.0, -1.0}) {
-            if (k == 0 && sgnK < 0) continue;
-            if (reaches(x0 + sgnK * 5.0 * k)) {
-              xf = x0 + sgnK * 5.0 * k;
-              found = true;
-              break;
-            }
-          }
-        }
+        if (const auto x = firstReaching(x0, reaches)) xf = *x, found = true;
       }
       if (found) {
         for (std::size_t k = 0; k < cn.size(); ++k) sp[cn[k]].yMm = targets[k].y;
@@ -759,15 +778,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       if (!found) continue;  // beyond the hand: the reach model's ranges stand, and say so
-      double loBad = xf - 100.0, loGood = xf, hiGood = xf, hiBad = xf + 100.0;
-      for (int it = 0; it < 6; ++it) {
-        const double m1 = 0.5 * (loBad + loGood);
-        (reaches(m1) ? loGood : loBad) = m1;
-        const double m2 = 0.5 * (hiGood + hiBad);
-        (reaches(m2) ? hiGood : hiBad) = m2;
-      }
-      double lo = loGood + 1.0, hi = hiGood - 1.0;
-      if (lo > hi) lo = hi = xf;
+      const auto [lo, hi] = reachingRange(xf, reaches);
       replaced[ci] = 1;
       xs.push_back({on, std::max(on, offMin), lo, hi, cn.front()});
     }
@@ -881,27 +892,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         for (int attempt = 0; attempt < 9 && !found; ++attempt) {
           drop = 10.0 * (attempt / 3);
           p.yawDeg = kHeldYaws[attempt % 3];
-          for (int k = 0; k <= 12 && !found; ++k) {
-            for (double sgnK : {1.0, -1.0}) {
-              if (k == 0 && sgnK < 0) continue;
-              if (reaches(x0 + sgnK * 5.0 * k)) {
-                xf = x0 + sgnK * 5.0 * k;
-                found = true;
-                break;
-              }
-            }
-          }
+          if (const auto x = firstReaching(x0, reaches)) xf = *x, found = true;
         }
         if (!found) continue;
-        double loBad = xf - 100.0, loGood = xf, hiGood = xf, hiBad = xf + 100.0;
-        for (int it = 0; it < 6; ++it) {
-          const double m1 = 0.5 * (loBad + loGood);
-          (reaches(m1) ? loGood : loBad) = m1;
-          const double m2 = 0.5 * (hiGood + hiBad);
-          (reaches(m2) ? hiGood : hiBad) = m2;
-        }
-        double lo = loGood + 1.0, hi = hiGood - 1.0;
-        if (lo > hi) lo = hi = xf;
+        const auto [lo, hi] = reachingRange(xf, reaches);
         xs.push_back({on, std::max(on, offMin), lo, hi, all.front()});
         if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, offMin), p.yawDeg, p.yawDeg, all.front()});
       }
