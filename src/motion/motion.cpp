@@ -702,6 +702,27 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     std::vector<int> chordOf(piece.notes.size(), -1);
     std::vector<char> replaced(chords.size(), 0);
     std::vector<IntervalConstraint> xs, yawAt, forwardAt;
+    // The pressed pad targets of notes ns (the first `struck` pressed pressFraction deep, the
+    // rest held keys, a little deeper than holdPressFraction), the wrist height that probes
+    // them, the mean wrist x of their reference postures, and their earliest release.
+    struct Probe {
+      std::vector<glm::dvec3> targets;
+      double zProbe = std::numeric_limits<double>::infinity(), x0 = 0.0;
+      double offMin = std::numeric_limits<double>::infinity();
+    };
+    auto probeOf = [&](const std::vector<int>& ns, std::size_t struck) {
+      Probe pr;
+      for (std::size_t k = 0; k < ns.size(); ++k) {
+        const int i = ns[k];
+        const KeyGeometry& key = kb.key(piece.notes[i].pitch);
+        const double press = k < struck ? cfg.pressFraction : cfg.holdPressFraction + 0.05;
+        pr.targets.emplace_back(sp[i].xMm, sp[i].yMm, key.topZMm - press * key.travelMm);
+        pr.zProbe = std::min(pr.zProbe, pr.targets.back().z - refPad[fing[i] - 1].z + cfg.reachProbeDownMm);
+        pr.x0 += (pr.targets.back().x - refPad[fing[i] - 1].x) / static_cast<double>(ns.size());
+        pr.offMin = std::min(pr.offMin, piece.notes[i].offsetSec);
+      }
+      return pr;
+    };
     for (std::size_t ci = 0; ci < chords.size(); ++ci) {
       std::vector<int> cn;
       for (int i : chords[ci].notes) {
@@ -710,15 +731,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (int i : cn) chordOf[i] = static_cast<int>(ci);
       if (cn.size() < 2) continue;
       const double on = chords[ci].onsetSec;
-      double zProbe = std::numeric_limits<double>::infinity(), x0 = 0.0, offMin = std::numeric_limits<double>::infinity();
-      std::vector<glm::dvec3> targets;
-      for (int i : cn) {
-        const KeyGeometry& key = kb.key(piece.notes[i].pitch);
-        targets.emplace_back(sp[i].xMm, sp[i].yMm, key.topZMm - cfg.pressFraction * key.travelMm);
-        zProbe = std::min(zProbe, targets.back().z - refPad[fing[i] - 1].z + cfg.reachProbeDownMm);
-        x0 += (targets.back().x - refPad[fing[i] - 1].x) / static_cast<double>(cn.size());
-        offMin = std::min(offMin, piece.notes[i].offsetSec);
-      }
+      auto [targets, zProbe, x0, offMin] = probeOf(cn, cn.size());
       HandPose p = poseAt(w, on, hand);
       double yaw = 0.0, forward = 0.0;
       double drop = 0.0;  // the wrist lower than the probe height: a wide stretch flattens the hand
@@ -864,17 +877,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           }
         }
         if (all.size() == own || common.first <= common.second) continue;
-        std::vector<glm::dvec3> targets;
-        double zProbe = std::numeric_limits<double>::infinity(), x0 = 0.0, offMin = std::numeric_limits<double>::infinity();
-        for (std::size_t k = 0; k < all.size(); ++k) {
-          const int i = all[k];
-          const KeyGeometry& key = kb.key(piece.notes[i].pitch);
-          const double press = k < own ? cfg.pressFraction : cfg.holdPressFraction + 0.05;
-          targets.emplace_back(sp[i].xMm, sp[i].yMm, key.topZMm - press * key.travelMm);
-          zProbe = std::min(zProbe, targets.back().z - refPad[fing[i] - 1].z + cfg.reachProbeDownMm);
-          x0 += (targets.back().x - refPad[fing[i] - 1].x) / static_cast<double>(all.size());
-          offMin = std::min(offMin, piece.notes[i].offsetSec);
-        }
+        const auto [targets, zProbe, x0, offMin] = probeOf(all, own);
         HandPose p = poseAt(w, on, hand);
         double drop = 0.0;
         auto reaches = [&](double x) {
