@@ -74,6 +74,8 @@ nlohmann::json checkJson(const MotionCheckReport& r) {
             {"onset_offset_edges", r.missedEdges},
             {"let_go_early", r.missedLetGo}}},
           {"let_go_notes", r.letGoNotes},
+          {"nonfinite_frames", r.nonFiniteFrames},
+          {"nonfinite_examples", r.nonFiniteExamples},
           {"joint_limit_violations", r.jointViolations},
           {"joint_examples", r.jointExamples},
           {"finger_collisions", r.collisions},
@@ -91,12 +93,13 @@ std::string checkText(const MotionCheckReport& r) {
                 "motion check\n"
                 "  key-press accuracy   %6.2f %%  (%d of %d notes)\n"
                 "  frame key-press F1   %8.4f  (precision %.4f, recall %.4f, %d frames)\n"
+                "  non-finite frames    %6ld\n"
                 "  joint-limit breaks   %6ld\n"
                 "  finger collisions    %6ld\n"
                 "  accidental presses   %6ld\n"
                 "  peak hand speed      right %.2f m/s, left %.2f m/s\n",
                 100.0 * r.accuracy(), r.notesAccurate, r.notes, r.f1, r.precision, r.recall,
-                r.framesScored, r.jointViolations, r.collisions, r.accidentalPresses,
+                r.framesScored, r.nonFiniteFrames, r.jointViolations, r.collisions, r.accidentalPresses,
                 r.peakSpeedRightMps, r.peakSpeedLeftMps);
   std::string s = buf;
   const long missed = r.missedRestrike + r.missedFingerMoves + r.missedEdges + r.missedLetGo;
@@ -110,6 +113,7 @@ std::string checkText(const MotionCheckReport& r) {
     for (const std::string& x : v) s += std::string("  ") + what + ": " + x + "\n";
   };
   list("not pressed", r.inaccurate);
+  list("non-finite", r.nonFiniteExamples);
   list("joint", r.jointExamples);
   list("collision", r.collisionExamples);
   list("accidental", r.accidentalExamples);

@@ -186,6 +186,13 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
     for (int i : sounding[f]) expected.insert(piece.notes[i].pitch);
     for (const HandMotion* hm : {&motion.right, &motion.left}) {
       if (!hm->used) continue;
+      if (!std::all_of(hm->frames[f].begin(), hm->frames[f].end(), [](double v) { return std::isfinite(v); })) {
+        ++rep.nonFiniteFrames;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%s hand, %.3f s", handName(hm->side), motion.frameTimes[f]);
+        addExample(rep.nonFiniteExamples, buf);
+        continue;
+      }
       const HandPose pose = HandPose::fromParams(hm->frames[f]);
       const HandGeometry g = forwardKinematics(hand, hm->side, pose);
       // Joint limits.

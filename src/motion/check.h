@@ -48,6 +48,10 @@ struct MotionCheckReport {
   std::vector<std::string> letGoNotes;
   // Joints outside their range (frames x joints), finger capsules overlapping (frames x pairs),
   // pads below a key's top over a key the finger is not playing (frames x fingers).
+  // Frames (x hands) with a parameter that is not a finite number: the hand is not drawn
+  // there, and the frame counts for nothing else.
+  long nonFiniteFrames = 0;
+  std::vector<std::string> nonFiniteExamples;
   long jointViolations = 0;
   long collisions = 0;
   long accidentalPresses = 0;

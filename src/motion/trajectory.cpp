@@ -278,8 +278,11 @@ void settleSteps(const SettleOptions& settle, std::vector<double>& t, std::vecto
       const double dx = std::abs(x[i] - x[i - 1]);
       double move = settle.moveSec;
       if (settle.speedPerSec > 0.0) move = std::max(move, dx / settle.speedPerSec);
-      if (dx > 0.0 && t[i] - t[i - 1] > move) {
-        nt.push_back(t[i] - move);
+      // (Compared as computed: t[i] - move may round onto t[i - 1], and two knots at one time
+      // would give the slopes a zero step.)
+      const double start = t[i] - move;
+      if (dx > 0.0 && start > t[i - 1]) {
+        nt.push_back(start);
         nx.push_back(x[i - 1]);
       }
     }

@@ -185,6 +185,7 @@ TEST(CliMotion, MotionCsvHasTheNamedColumnsAndAFrameRowPerHand) {
   auto report = nlohmann::json::parse(test::readText(rep));
   EXPECT_DOUBLE_EQ(report["key_press_accuracy"].get<double>(), 1.0);
   EXPECT_EQ(report["joint_limit_violations"].get<int>(), 0);
+  EXPECT_EQ(report["nonfinite_frames"].get<int>(), 0);
   std::filesystem::remove_all(dir);
 }
 

@@ -159,6 +159,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
     worstF1 = std::min(worstF1, r.f1);
     peak = std::max({peak, r.peakSpeedRightMps, r.peakSpeedLeftMps});
     EXPECT_EQ(r.jointViolations, 0) << rel << (r.jointExamples.empty() ? "" : ": " + r.jointExamples[0]);
+    EXPECT_EQ(r.nonFiniteFrames, 0) << rel << (r.nonFiniteExamples.empty() ? "" : ": " + r.nonFiniteExamples[0]);
     if (rel.find("pianobooster") != std::string::npos) {
       EXPECT_EQ(r.notesAccurate, r.notes) << rel << (r.inaccurate.empty() ? "" : ": " + r.inaccurate[0]);
       EXPECT_GE(r.f1, 0.99) << rel;
@@ -198,6 +199,7 @@ TEST(MotionCheck, AChildsHandPlaysTheBeginnerPieces) {
     EXPECT_EQ(r.notesAccurate, r.notes) << e.path();
     EXPECT_GE(r.f1, 0.98) << e.path();
     EXPECT_EQ(r.jointViolations, 0) << e.path();
+    EXPECT_EQ(r.nonFiniteFrames, 0) << e.path();
   }
   EXPECT_EQ(files, 6);
 }

@@ -2,6 +2,9 @@
 // that the check measures as played (keys pressed at their onsets, frame F1, joint limits).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "fingering/planner.h"
 #include "motion/check.h"
 #include "motion/motion.h"
@@ -237,6 +240,33 @@ TEST(MotionCheck, MissedKeyFramesAreCountedByCause) {
   EXPECT_EQ(r.missedRestrike, 0);
   ASSERT_FALSE(r.letGoNotes.empty());
   EXPECT_EQ(r.letGoNotes[0].rfind("note 0 (C4", 0), 0u) << r.letGoNotes[0];
+}
+
+// A frame whose parameters are not all finite numbers (a hand that cannot be drawn) is counted
+// and named; it counts for no joint, collision or accidental press, and its keys are not down.
+TEST(MotionCheck, FramesThatAreNotNumbersAreCountedAndNamed) {
+  const Piece p = line({60, 64, 67}, Hand::Right, 0.3);
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const PlanResult plan = planFingering(p, kb, hand);
+  Motion m = planMotion(p, plan.finger, kb, hand);
+  const MotionCheckReport clean = checkMotion(p, plan.finger, kb, hand, m);
+  EXPECT_EQ(clean.nonFiniteFrames, 0);
+  EXPECT_TRUE(clean.nonFiniteExamples.empty());
+  // Two frames while C4 is down: one with a NaN wrist x, one with an infinite joint.
+  std::size_t f = 0;
+  while (m.frameTimes[f] < 0.6) ++f;
+  m.right.frames[f][0] = std::nan("");
+  m.right.frames[f + 1][10] = std::numeric_limits<double>::infinity();
+  const MotionCheckReport r = checkMotion(p, plan.finger, kb, hand, m);
+  EXPECT_EQ(r.nonFiniteFrames, 2);
+  ASSERT_EQ(r.nonFiniteExamples.size(), 2u);
+  EXPECT_EQ(r.nonFiniteExamples[0].rfind("right hand, 0.6", 0), 0u) << r.nonFiniteExamples[0];
+  EXPECT_EQ(r.jointViolations, clean.jointViolations);
+  EXPECT_EQ(r.accidentalPresses, clean.accidentalPresses);
+  EXPECT_EQ(r.keyFramesExpected, clean.keyFramesExpected);
+  EXPECT_EQ(r.missedLetGo + r.missedEdges + r.missedFingerMoves + r.missedRestrike,
+            clean.missedLetGo + clean.missedEdges + clean.missedFingerMoves + clean.missedRestrike + 2);
 }
 
 // A key struck again right after its note ends must come up in between: those misses are the

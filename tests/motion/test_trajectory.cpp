@@ -345,6 +345,36 @@ TEST(ContainedSpline, SettledTheCurveStaysUntilItMustMove) {
               std::abs(taut.value(5.0) - taut.value(0.0)) + std::abs(taut.value(5.2) - taut.value(5.0)), kTol);
 }
 
+TEST(ContainedSpline, SettlingNeverPutsTwoKnotsAtOneTime) {
+  // Two knots a little more than the move time apart, where the move's start, computed as the
+  // later time less the move time, rounds onto the earlier knot: a knot there would give the
+  // slopes a zero step (0 / 0), and the curve would be NaN from there on.
+  // (b - a is exact here, b - move is rounded; which moves round so depends on their last bits.)
+  const double t0 = 45.0;
+  double move = 0.0, t1 = 0.0;
+  for (int k = 0; k < 1000 && t1 == 0.0; ++k) {
+    const double m = 0.1 + 1e-7 * k;
+    double b = t0 + m;
+    while (!(b - t0 > m)) b = std::nextafter(b, 100.0);
+    if (b - m == t0) {
+      move = m;
+      t1 = b;
+    }
+  }
+  ASSERT_GT(t1, 0.0) << "no such pair of times found";
+  const std::vector<IntervalConstraint> cs = {at(t0 - 1.0, 0.0, 0.0), held(t0 - 1.0, t0, 0.0, 0.0),
+                                              at(t1, 20.0, 20.0), at(t1 + 1.0, 20.0, 20.0)};
+  const ContainedSpline s(cs, {move, 0.0});
+  const auto& kt = s.knotTimes();
+  for (std::size_t i = 1; i < kt.size(); ++i) EXPECT_LT(kt[i - 1], kt[i]) << i;
+  for (double t = t0 - 2.0; t <= t1 + 2.0; t += 0.001) {
+    ASSERT_TRUE(std::isfinite(s.value(t))) << t;
+    ASSERT_TRUE(std::isfinite(s.slope(t))) << t;
+  }
+  EXPECT_DOUBLE_EQ(s.value(t0), 0.0);
+  EXPECT_DOUBLE_EQ(s.value(t1), 20.0);
+}
+
 TEST(ContainedSpline, ACorridorThatAllowsStandingStillGivesAConstant) {
   // Overlapping notes of a five-finger position: all ranges share [40, 45].
   std::vector<IntervalConstraint> cs;
