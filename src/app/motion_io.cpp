@@ -80,6 +80,7 @@ nlohmann::json checkJson(const MotionCheckReport& r) {
           {"joint_examples", r.jointExamples},
           {"finger_collisions", r.collisions},
           {"collision_examples", r.collisionExamples},
+          {"thumb_under_contacts", r.thumbUnderContacts},
           {"accidental_presses", r.accidentalPresses},
           {"accidental_examples", r.accidentalExamples},
           {"peak_speed_right_mps", r.peakSpeedRightMps},
@@ -95,11 +96,11 @@ std::string checkText(const MotionCheckReport& r) {
                 "  frame key-press F1   %8.4f  (precision %.4f, recall %.4f, %d frames)\n"
                 "  non-finite frames    %6ld\n"
                 "  joint-limit breaks   %6ld\n"
-                "  finger collisions    %6ld\n"
+                "  finger collisions    %6ld  (and %ld thumb-under contacts, not counted)\n"
                 "  accidental presses   %6ld\n"
                 "  peak hand speed      right %.2f m/s, left %.2f m/s\n",
                 100.0 * r.accuracy(), r.notesAccurate, r.notes, r.f1, r.precision, r.recall,
-                r.framesScored, r.nonFiniteFrames, r.jointViolations, r.collisions, r.accidentalPresses,
+                r.framesScored, r.nonFiniteFrames, r.jointViolations, r.collisions, r.thumbUnderContacts, r.accidentalPresses,
                 r.peakSpeedRightMps, r.peakSpeedLeftMps);
   std::string s = buf;
   const long missed = r.missedRestrike + r.missedFingerMoves + r.missedEdges + r.missedLetGo;

@@ -907,13 +907,13 @@ bool reachesStrike(const HandModel& hand, Hand side, const HandPose& pose, int f
   return strike(hand, side, pose, finger, targetMm, Ask::TestOnly).reached;
 }
 
-double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
-                         const glm::dvec3& q1) {
+SegmentClosest segmentClosest(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
+                              const glm::dvec3& q1) {
   // Closest points of two segments (clamped parameters, both orders tried at the ends).
   const glm::dvec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r);
   double s = 0.0, t = 0.0;
-  if (a <= 1e-18 && e <= 1e-18) return glm::length(r);
+  if (a <= 1e-18 && e <= 1e-18) return {glm::length(r), p0, q0};
   if (a <= 1e-18) {
     t = std::clamp(f / e, 0.0, 1.0);
   } else {
@@ -933,7 +933,13 @@ double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dv
       }
     }
   }
-  return glm::length((p0 + s * d1) - (q0 + t * d2));
+  const glm::dvec3 onP = p0 + s * d1, onQ = q0 + t * d2;
+  return {glm::length(onP - onQ), onP, onQ};
+}
+
+double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
+                       const glm::dvec3& q1) {
+  return segmentClosest(p0, p1, q0, q1).distance;
 }
 
 }  // namespace kenban

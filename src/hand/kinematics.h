@@ -109,7 +109,14 @@ StrikeIk solveStrikeIfReached(const HandModel& hand, Hand side, const HandPose& 
 bool reachesStrike(const HandModel& hand, Hand side, const HandPose& pose, int finger,
                    const glm::dvec3& targetMm);
 
-// Shortest distance between the segments [p0, p1] and [q0, q1] (capsule tests).
+// Shortest distance between the segments [p0, p1] and [q0, q1] (capsule tests), and a pair of
+// points, one on each, that are that far apart.
+struct SegmentClosest {
+  double distance = 0.0;
+  glm::dvec3 onP{0.0}, onQ{0.0};
+};
+SegmentClosest segmentClosest(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
+                              const glm::dvec3& q1);
 double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
                        const glm::dvec3& q1);
 

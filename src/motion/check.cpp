@@ -209,19 +209,26 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
           }
         }
       }
-      // Collisions between the capsules of different fingers.
+      // Collisions between the capsules of different fingers. The thumb passing under a
+      // finger (see thumbUnderContacts) is not one.
       for (int a = 0; a < kFingers; ++a) {
         for (int b = a + 1; b < kFingers; ++b) {
           const FingerGeometry& fa = g.fingers[a];
           const FingerGeometry& fb = g.fingers[b];
-          bool hit = false;
+          bool hit = false, under = false;
           for (int sa = 0; sa < 3 && !hit; ++sa) {
             for (int sb = 0; sb < 3 && !hit; ++sb) {
-              const double d = segmentDistance(fa.jointMm[sa], fa.jointMm[sa + 1], fb.jointMm[sb],
-                                               fb.jointMm[sb + 1]);
-              if (d < fa.radiusMm[sa] + fb.radiusMm[sb]) hit = true;
+              const SegmentClosest c = segmentClosest(fa.jointMm[sa], fa.jointMm[sa + 1], fb.jointMm[sb],
+                                                      fb.jointMm[sb + 1]);
+              if (c.distance >= fa.radiusMm[sa] + fb.radiusMm[sb]) continue;
+              if (a == 0 && c.onQ.z - c.onP.z >= std::max(fa.radiusMm[sa], fb.radiusMm[sb])) {
+                under = true;
+              } else {
+                hit = true;
+              }
             }
           }
+          if (under && !hit) ++rep.thumbUnderContacts;
           if (hit) {
             ++rep.collisions;
             char buf[128];

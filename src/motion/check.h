@@ -53,7 +53,12 @@ struct MotionCheckReport {
   long nonFiniteFrames = 0;
   std::vector<std::string> nonFiniteExamples;
   long jointViolations = 0;
+  // Collisions: capsules of two fingers overlapping, except where the thumb passes under a
+  // finger with vertical clearance: at every overlap, the thumb's axis lies below the finger's
+  // by at least the larger of the two radii (the thumb is under the finger's core, touching its
+  // underside, not beside it or through it). Those are counted apart (frames x fingers).
   long collisions = 0;
+  long thumbUnderContacts = 0;
   long accidentalPresses = 0;
   std::vector<std::string> jointExamples, collisionExamples, accidentalExamples;
   // Peak lateral wrist speed per hand (m/s) and the notes near which it exceeds speedFlagMps.

@@ -140,7 +140,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
   ASSERT_GE(files.size(), 20u);
   const HandModel hand = loadHand("adult-medium");
   const Keyboard kb = loadKeyboard("");
-  long notes = 0, accurate = 0, joints = 0, collisions = 0, accidental = 0;
+  long notes = 0, accurate = 0, joints = 0, collisions = 0, accidental = 0, thumbUnder = 0;
   double worstF1 = 1.0, peak = 0.0;
   for (const auto& f : files) {
     const Planned x = planFile(f, hand);
@@ -155,6 +155,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
     accurate += r.notesAccurate;
     joints += r.jointViolations;
     collisions += r.collisions;
+    thumbUnder += r.thumbUnderContacts;
     accidental += r.accidentalPresses;
     worstF1 = std::min(worstF1, r.f1);
     peak = std::max({peak, r.peakSpeedRightMps, r.peakSpeedLeftMps});
@@ -167,14 +168,14 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
     }
   }
   std::printf("[ measured ] all %zu files: %ld notes, accuracy %.3f %%, worst F1 %.4f, joints %ld, "
-              "collisions %ld, accidental %ld, peak hand speed %.2f m/s\n",
+              "collisions %ld (thumb-under contacts %ld), accidental %ld, peak hand speed %.2f m/s\n",
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
-              collisions, accidental, peak);
-  // Guards against losing ground on the whole corpus (the figures of this version: 99.67 %,
-  // 209 colliding finger pairs x frames, 41 accidental presses, out of about 370,000 frames).
+              collisions, thumbUnder, accidental, peak);
+  // Guards against losing ground on the whole corpus (the figures of this version: 99.69 %,
+  // 159 colliding finger pairs x frames, 29 accidental presses, out of about 370,000 frames).
   EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.5);
-  EXPECT_LE(collisions, 300);
-  EXPECT_LE(accidental, 100);
+  EXPECT_LE(collisions, 220);
+  EXPECT_LE(accidental, 60);
 }
 
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame

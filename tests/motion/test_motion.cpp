@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <glm/geometric.hpp>
+
 #include "fingering/planner.h"
 #include "motion/check.h"
 #include "motion/motion.h"
@@ -267,6 +269,88 @@ TEST(MotionCheck, FramesThatAreNotNumbersAreCountedAndNamed) {
   EXPECT_EQ(r.keyFramesExpected, clean.keyFramesExpected);
   EXPECT_EQ(r.missedLetGo + r.missedEdges + r.missedFingerMoves + r.missedRestrike,
             clean.missedLetGo + clean.missedEdges + clean.missedFingerMoves + clean.missedRestrike + 2);
+}
+
+// The thumb passing under a finger with vertical clearance is not a collision; through or
+// beside it is. Thumb postures are searched on a grid, each classified here from closest points
+// found by sampling the segments, and one of each kind is checked as a one-frame motion.
+TEST(MotionCheck, AThumbPassingUnderAFingerIsNotACollision) {
+  const HandModel& hand = defaultHandModel();
+  const Keyboard kb;
+  auto overlaps = [&](const HandGeometry& g, int a, int b, bool& under) {
+    bool any = false;
+    under = true;
+    for (int sa = 0; sa < 3; ++sa) {
+      for (int sb = 0; sb < 3; ++sb) {
+        const double ra = g.fingers[a].radiusMm[sa], rb = g.fingers[b].radiusMm[sb];
+        if (segmentDistance(g.fingers[a].jointMm[sa], g.fingers[a].jointMm[sa + 1], g.fingers[b].jointMm[sb],
+                            g.fingers[b].jointMm[sb + 1]) > ra + rb + 1.0) continue;
+        double best = 1e9, dz = 0.0;
+        for (int i = 0; i <= 100; ++i) {
+          for (int j = 0; j <= 100; ++j) {
+            const glm::dvec3 p = g.fingers[a].jointMm[sa] + (g.fingers[a].jointMm[sa + 1] - g.fingers[a].jointMm[sa]) * (i / 100.0);
+            const glm::dvec3 q = g.fingers[b].jointMm[sb] + (g.fingers[b].jointMm[sb + 1] - g.fingers[b].jointMm[sb]) * (j / 100.0);
+            const double d = glm::length(p - q);
+            if (d < best) {
+              best = d;
+              dz = q.z - p.z;
+            }
+          }
+        }
+        if (best >= ra + rb - 0.3) continue;  // clearly overlapping only
+        any = true;
+        if (dz < std::max(ra, rb) + 0.5) under = false;  // clearly under, or not
+      }
+    }
+    return any;
+  };
+  HandPose underPose, throughPose;
+  bool haveUnder = false, haveThrough = false;
+  const auto& lim = hand.jointLimits[0];
+  for (double j0 = lim[0].minDeg; j0 <= lim[0].maxDeg && !(haveUnder && haveThrough); j0 += 5.0) {
+    for (double j1 = lim[1].minDeg; j1 <= lim[1].maxDeg; j1 += 5.0) {
+      for (double j2 = lim[2].minDeg; j2 <= lim[2].maxDeg; j2 += 10.0) {
+        HandPose p;
+        p.rootMm = {600.0, -80.0, 40.0};
+        p.jointDeg = hand.refPostureDeg;
+        p.jointDeg[0][0] = j0;
+        p.jointDeg[0][1] = j1;
+        p.jointDeg[0][2] = j2;
+        const HandGeometry g = forwardKinematics(hand, Hand::Right, p);
+        bool others = false, under = false, u = false;
+        for (int a = 0; a < kFingers; ++a) {
+          for (int b = a + 1; b < kFingers; ++b) {
+            if (a == 0 && b == 1) continue;
+            others = others || overlaps(g, a, b, u) || segmentDistance(g.fingers[a].jointMm[0], g.fingers[a].jointMm[3], g.fingers[b].jointMm[0], g.fingers[b].jointMm[3]) < 20.0;
+          }
+        }
+        if (others || !overlaps(g, 0, 1, under)) continue;
+        if (under && !haveUnder) {
+          underPose = p;
+          haveUnder = true;
+        } else if (!under && !haveThrough) {
+          throughPose = p;
+          haveThrough = true;
+        }
+      }
+    }
+  }
+  ASSERT_TRUE(haveUnder && haveThrough) << "no thumb posture of each kind found";
+  auto checkOne = [&](const HandPose& p) {
+    Motion m;
+    m.frameTimes = {0.0};
+    m.right.used = true;
+    m.right.side = Hand::Right;
+    m.right.frames = {p.toParams()};
+    return checkMotion(Piece{}, std::vector<int>{}, kb, hand, m);
+  };
+  const MotionCheckReport u = checkOne(underPose), t = checkOne(throughPose);
+  EXPECT_EQ(u.collisions, 0) << (u.collisionExamples.empty() ? "" : u.collisionExamples[0]);
+  EXPECT_EQ(u.thumbUnderContacts, 1);
+  EXPECT_EQ(t.collisions, 1);
+  EXPECT_EQ(t.thumbUnderContacts, 0);
+  ASSERT_FALSE(t.collisionExamples.empty());
+  EXPECT_NE(t.collisionExamples[0].find("fingers 1 and 2"), std::string::npos) << t.collisionExamples[0];
 }
 
 // A key struck again right after its note ends must come up in between: those misses are the
