@@ -124,12 +124,25 @@ HandPose poseAt(const WristPath& w, double t, const HandModel& hand) {
 std::vector<IntervalConstraint> earlyRelease(std::vector<IntervalConstraint> cs, const MotionConfig& cfg,
                                              double comfortMmPerSec = 0.0) {
   std::vector<double> leave(cs.size(), cfg.handLeavesSec);
+  std::vector<std::size_t> order(cs.size());
+  for (std::size_t i = 0; i < cs.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cs[a].t0 < cs[b].t0; });
+  std::vector<double> starts(cs.size());
+  for (std::size_t k = 0; k < order.size(); ++k) starts[k] = cs[order[k]].t0;
+  // A hold that a later range, starting while it lasts, has nothing in common with ends there
+  // (the path would drop it there: ContainedSpline), so that the hand leaves it in good time.
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    IntervalConstraint& c = cs[i];
+    if (c.t1 <= c.t0) continue;
+    for (auto k = std::upper_bound(starts.begin(), starts.end(), c.t0); k != starts.end() && *k < c.t1; ++k) {
+      const IntervalConstraint& n = cs[order[static_cast<std::size_t>(k - starts.begin())]];
+      if (n.lo > c.hi || n.hi < c.lo) {
+        c.t1 = n.t0;
+        break;
+      }
+    }
+  }
   if (comfortMmPerSec > 0.0) {
-    std::vector<std::size_t> order(cs.size());
-    for (std::size_t i = 0; i < cs.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cs[a].t0 < cs[b].t0; });
-    std::vector<double> starts(cs.size());
-    for (std::size_t k = 0; k < order.size(); ++k) starts[k] = cs[order[k]].t0;
     for (std::size_t i = 0; i < cs.size(); ++i) {
       const IntervalConstraint& c = cs[i];
       if (c.t1 <= c.t0) continue;
@@ -661,7 +674,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   for (const auto& [a, b] : w.thumbSpans) w.longestSpan = std::max(w.longestSpan, b - a);
 
   // Front-back, strike points, then lateral, then height.
-  std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, cfg.depth, padForward);
+  DepthModel depth = cfg.depth;
+  depth.longerHoldSec = cfg.keepLonger ? cfg.keepLongerMinSec : -1.0;
+  std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, depth, padForward);
   w.y = ContainedSpline(earlyRelease(depthRanges, cfg), settle);
   std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward);
   // While a chord is held its pads stay where they struck, so the wrist keeps near where it
@@ -676,8 +691,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         while (ci + 1 < chords.size() && chords[ci].onsetSec < c.t0 - 1e-9) ++ci;
         double lo = c.lo, hi = c.hi;
         if (ci < chords.size() && std::abs(chords[ci].onsetSec - c.t0) < 1e-9) {
+          // A chord's hold ends at its earliest release; a longer note's own hold goes on.
+          double earliest = std::numeric_limits<double>::infinity();
           for (int i : chords[ci].notes) {
-            if (fing[i] == 0) continue;
+            if (fing[i] != 0) earliest = std::min(earliest, piece.notes[i].offsetSec);
+          }
+          const bool longer = c.note >= 0 && c.t1 > earliest + 1e-9;
+          for (int i : chords[ci].notes) {
+            if (fing[i] == 0 || (longer && i != c.note)) continue;
             const double at = sp[i].yMm - padForward[fing[i] - 1];
             lo = std::max(lo, at - cfg.holdSlackMm);
             hi = std::min(hi, at + cfg.holdSlackMm);
@@ -793,6 +814,23 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (!found) continue;  // beyond the hand: the reach model's ranges stand, and say so
       const auto [lo, hi] = reachingRange(xf, reaches);
       replaced[ci] = 1;
+      // Notes of the chord held on after its earliest release keep their own reach (where the
+      // inverse kinematics reaches that key alone, as found) until their releases. Each comes
+      // before the chord's range, which, starting with it, wins where they conflict; so does
+      // every later constraint: a held note never keeps the hand from reaching the next notes.
+      if (cfg.keepLonger) {
+        for (std::size_t k = 0; k < cn.size(); ++k) {
+          const double off = piece.notes[cn[k]].offsetSec;
+          if (off <= offMin + cfg.keepLongerMinSec) continue;
+          auto alone = [&](double x) {
+            p.rootMm = glm::dvec3(x, w.y.value(on) + forward, zProbe - drop);
+            p.yawDeg = yaw;
+            return reachesStrike(hand, side, p, fing[cn[k]] - 1, targets[k]);
+          };
+          const auto [lo1, hi1] = reachingRange(xf, alone);
+          xs.push_back({on, off, lo1, hi1, cn[k]});
+        }
+      }
       xs.push_back({on, std::max(on, offMin), lo, hi, cn.front()});
     }
     // Chords played with the hand further in: the depth path passes there, and the strike

@@ -66,6 +66,11 @@ struct MotionConfig {
   // held keys are reached too, where there is such a place.
   bool keepHeld = true;
   double keepHeldMinSec = 0.05;
+  // Notes of a chord held keepLongerMinSec beyond its earliest release: the wrist keeps where
+  // they are reached until they end, while the notes that follow let it (lateral and
+  // front-back; this sets depth.longerHoldSec).
+  bool keepLonger = true;
+  double keepLongerMinSec = 0.05;
   // While a chord is held, the wrist keeps within this of where each pad struck (front-back).
   double holdSlackMm = 4.0;
   // Long notes: the striking finger's posture is solved again this often while the key is held

@@ -515,6 +515,19 @@ std::vector<IntervalConstraint> depthConstraints(const Piece& piece, std::span<c
       anywhere = keep.lo <= keep.hi && !meets(nearCommon) && meets(commonRange(strike[1]));
     }
     const int level = anywhere ? 1 : 0;
+    // Notes held on after the chord's earliest release keep their own hold ranges until their
+    // releases; each comes first, so that the chord's ranges (and every later constraint) win
+    // where they conflict. A chord split per note gets none.
+    if (model.longerHoldSec >= 0.0 && hold[level].size() > 1 &&
+        commonRange(hold[level]).lo <= commonRange(hold[level]).hi) {
+      for (const auto& [n, r] : hold[level]) {
+        const double off = piece.notes[static_cast<std::size_t>(n)].offsetSec;
+        if (off > t1 + model.longerHoldSec) {
+          out.push_back({t0, off, r.lo, r.hi, n});
+          held.emplace_back(off, r);
+        }
+      }
+    }
     appendChordConstraint(out, t0, t0, strike[level]);
     appendChordConstraint(out, t0, t1, hold[level]);
     const Range h = commonRange(hold[level]);

@@ -114,10 +114,14 @@ std::vector<IntervalConstraint> lateralConstraints(const Piece& piece, std::span
 // and where even that has nothing in common it splits per note as the lateral constraints do.
 // So does a chord struck while earlier chords are held, where near its ideals it would leave
 // their hold ranges (those having a common part) and anywhere on its keys it would not.
-// Notes outside the keyboard get no constraint.
+// Notes outside the keyboard get no constraint. A note of a chord held more than longerHoldSec
+// beyond the chord's earliest release also keeps its own hold range until its release (before
+// its chord's constraints, which win where they conflict, as later ones do; none where
+// longerHoldSec < 0).
 struct DepthModel {
   std::array<double, kFingers> idealDepthMm{25.0, 45.0, 50.0, 45.0, 40.0};
   double slackMm = 20.0;
+  double longerHoldSec = 0.05;
 };
 
 std::vector<IntervalConstraint> depthConstraints(const Piece& piece, std::span<const int> fingers,

@@ -511,10 +511,43 @@ TEST(Motion, AHeldChordStaysUntilTheHandMustMoveOn) {
   EXPECT_GE(framesPressed(m, Hand::Right, 3, 92, 0.5), want);
   EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
-  // Unsettled, the wrist drifts toward the thumb's note and the middle finger loses Ab6.
-  MotionConfig drift;
-  drift.settleSec = 0.0;
-  EXPECT_LT(framesPressed(planFingered(p, fingers, drift).m, Hand::Right, 3, 92, 0.5), want);
+  // (Unsettled, the string would drift across the chord's range from the onset on; see
+  // ContainedSpline.SettledTheCurveStaysUntilItMustMove.)
+}
+
+// A chord whose notes end at different times: the longer ones stay down after the first is
+// released (Chopin's study op. 10 no. 3, bar 1, right hand: A3 with the thumb under D#4 and F#4,
+// which go on sounding while the thumb and index play the inner voice).
+TEST(Motion, AChordsLongerNotesStayDownAfterItsFirstRelease) {
+  Piece p;
+  p.notes = {note(57, Hand::Right, 0.5, 0.925), note(63, Hand::Right, 0.5, 3.068), note(66, Hand::Right, 0.5, 2.64),
+             note(59, Hand::Right, 0.929, 1.354), note(57, Hand::Right, 1.358, 1.783), note(59, Hand::Right, 1.786, 2.211),
+             note(57, Hand::Right, 2.215, 2.64)};
+  const std::vector<int> fingers = {1, 4, 5, 2, 1, 2, 1};
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  const int want = static_cast<int>((2.64 - 0.5 - 0.2) * m.fps);
+  const int dSharp = framesPressed(m, Hand::Right, 4, 63, 0.5);
+  EXPECT_GE(dSharp, want);
+  // Held only until the chord's first release, the ring finger loses D#4 when the hand moves
+  // back for the index's B3.
+  MotionConfig chordOnly;
+  chordOnly.keepLonger = false;
+  EXPECT_LT(framesPressed(planFingered(p, fingers, chordOnly).m, Hand::Right, 4, 63, 0.5), want);
+}
+
+// A held note that a later note cannot be reached from is left in good time, not in the last
+// frames before that note: the hand's lateral speed stays that of an ordinary shift. Here (the
+// left hand of Bach's C minor prelude, BWV 847, bar 6, as fingered there) Bb2 is still held
+// when the ring finger takes Bb3 an octave up.
+TEST(Motion, AHoldThatALaterNoteCannotKeepEndsInGoodTime) {
+  Piece p;
+  p.notes = {note(57, Hand::Left, 0.5, 0.62), note(46, Hand::Left, 0.617, 0.761), note(58, Hand::Left, 0.741, 0.869),
+             note(57, Hand::Left, 0.854, 0.985)};
+  const std::vector<int> fingers = {1, 4, 4, 5};
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_LE(r.peakSpeedLeftMps, 4.0);
 }
 
 // Notes played while others are held, where the per-finger reach model sees no common hand
