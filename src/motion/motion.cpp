@@ -175,9 +175,11 @@ std::optional<double> firstReaching(double x0, Reaches&& reaches) {
 }
 
 // The range about xf (where `reaches` holds) over which it holds, each edge bisected to within
-// 100 / 64 mm and taken 1 mm inside (xf alone where that leaves nothing).
+// 100 / 64 mm and taken insideMm inside (at most a quarter of the width, at least 1 mm; xf
+// alone where that leaves nothing): at an edge a finger is at its spread's limit, and the
+// slightest turn of the hand while it holds its key would take the key from it.
 template <class Reaches>
-std::pair<double, double> reachingRange(double xf, Reaches&& reaches) {
+std::pair<double, double> reachingRange(double xf, double insideMm, Reaches&& reaches) {
   double loBad = xf - 100.0, loGood = xf, hiGood = xf, hiBad = xf + 100.0;
   for (int it = 0; it < 6; ++it) {
     const double m1 = 0.5 * (loBad + loGood);
@@ -185,7 +187,8 @@ std::pair<double, double> reachingRange(double xf, Reaches&& reaches) {
     const double m2 = 0.5 * (hiGood + hiBad);
     (reaches(m2) ? hiGood : hiBad) = m2;
   }
-  const double lo = loGood + 1.0, hi = hiGood - 1.0;
+  const double in = std::max(1.0, std::min(insideMm, 0.25 * (hiGood - loGood)));
+  const double lo = loGood + in, hi = hiGood - in;
   return lo > hi ? std::pair{xf, xf} : std::pair{lo, hi};
 }
 
@@ -812,7 +815,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       if (!found) continue;  // beyond the hand: the reach model's ranges stand, and say so
-      const auto [lo, hi] = reachingRange(xf, reaches);
+      const auto [lo, hi] = reachingRange(xf, cfg.reachInsideMm, reaches);
       replaced[ci] = 1;
       // Notes of the chord held on after its earliest release keep their own reach (where the
       // inverse kinematics reaches that key alone, as found) until their releases. Each comes
@@ -827,7 +830,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             p.yawDeg = yaw;
             return reachesStrike(hand, side, p, fing[cn[k]] - 1, targets[k]);
           };
-          const auto [lo1, hi1] = reachingRange(xf, alone);
+          const auto [lo1, hi1] = reachingRange(xf, cfg.reachInsideMm, alone);
           xs.push_back({on, off, lo1, hi1, cn[k]});
         }
       }
@@ -936,7 +939,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           if (const auto x = firstReaching(x0, reaches)) xf = *x, found = true;
         }
         if (!found) continue;
-        const auto [lo, hi] = reachingRange(xf, reaches);
+        const auto [lo, hi] = reachingRange(xf, cfg.reachInsideMm, reaches);
         xs.push_back({on, std::max(on, offMin), lo, hi, all.front()});
         if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, offMin), p.yawDeg, p.yawDeg, all.front()});
       }

@@ -71,6 +71,15 @@ struct MotionConfig {
   // front-back; this sets depth.longerHoldSec).
   bool keepLonger = true;
   double keepLongerMinSec = 0.05;
+  // Held chords and keys keep the wrist this far inside the edges of the lateral range where the
+  // inverse kinematics reaches them (at most a quarter of its width), from this long after the
+  // strike: at an edge a finger is at its spread's limit, and the slightest turn of the hand
+  // would take the key from it. The strike itself may stand anywhere in the range.
+  double holdInsideMm = 3.0;
+  double holdInsideFromSec = 0.02;
+  // The lateral ranges where the inverse kinematics reaches a chord (or held keys with new
+  // notes) keep this far inside their edges (at most a quarter of their width, at least 1 mm).
+  double reachInsideMm = 3.0;
   // While a chord is held, the wrist keeps within this of where each pad struck (front-back).
   double holdSlackMm = 4.0;
   // Long notes: the striking finger's posture is solved again this often while the key is held
@@ -92,7 +101,7 @@ struct MotionConfig {
   // A held key may be kept down this shallow (a share of its travel; the check counts a key as
   // down from half its travel) where the hand has moved on.
   double holdPressFraction = 0.65;
-  double strikePressFraction = 0.82;  // the same for a strike point moved on its key (check: 80 %)
+  double strikePressFraction = 0.88;  // the same for a strike point moved on its key (check: 80 %)
   int holdSlideTries = 12;   // nearest points of the key tried when the pad must slide
   int strikeMoveTries = 40;  // ... and when the strike point is out of reach
   // The hand rolls toward the thumb by this much while the thumb plays (the wrist turns to let

@@ -172,10 +172,48 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Guards against losing ground on the whole corpus (the figures of this version: 99.69 %,
-  // 159 colliding finger pairs x frames, 29 accidental presses, out of about 370,000 frames).
+  // 166 colliding finger pairs x frames, 27 accidental presses, out of about 370,000 frames;
+  // peak hand speed 7.6 m/s).
   EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.5);
   EXPECT_LE(collisions, 220);
   EXPECT_LE(accidental, 60);
+  EXPECT_LE(peak, 12.0);
+}
+
+// Chopin's study op. 10 no. 3, bar 21 (score MIDI), right hand: Ab3 and E4 struck with the
+// index and little finger, stretched, after B3 with the thumb, and held 1.8 s while the hand's
+// roll toward the thumb eases out. The wrist keeps inside the edges of the range where the
+// inverse kinematics reaches them, so the index keeps Ab3; at the range's edge it loses it.
+TEST(MotionCheck, AStretchedHeldChordKeepsItsKeysAsTheHandTurns) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const Planned x = planFile(corpus / "performances/asap/Chopin/Etudes_op_10/3/midi_score.mid", loadHand("adult-medium"));
+  const auto& ns = x.lp.piece.notes;
+  std::size_t ab = ns.size();
+  for (std::size_t i = 0; i < ns.size(); ++i) {
+    if (ns[i].hand == Hand::Right && ns[i].pitch == 56 && std::abs(ns[i].onsetSec - 69.261) < 0.01) ab = i;
+  }
+  ASSERT_LT(ab, ns.size()) << "Ab3 at 69.26 s not found";
+  ASSERT_EQ(x.plan.finger[ab], 2);
+  const Keyboard kb = loadKeyboard("");
+  const HandModel hand = loadHand("adult-medium");
+  const KeyGeometry& key = kb.key(56);
+  auto heldFrames = [&](const MotionConfig& cfg) {
+    MotionConfig c = cfg;
+    c.framesFromSec = ns[ab].onsetSec;
+    c.framesToSec = ns[ab].offsetSec;
+    const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand, c);
+    int n = 0;
+    for (const auto& frame : m.right.frames) {
+      const glm::dvec3 pad = padPosition(hand, Hand::Right, HandPose::fromParams(frame), 1);
+      if (keyUnder(kb, pad.x, pad.y) == 56 && key.topZMm - pad.z >= 0.5 * key.travelMm) ++n;
+    }
+    return n;
+  };
+  const int want = static_cast<int>((ns[ab].offsetSec - ns[ab].onsetSec - 0.2) * 120.0);
+  EXPECT_GE(heldFrames(MotionConfig{}), want);
+  MotionConfig edge;
+  edge.reachInsideMm = 1.0;
+  EXPECT_LT(heldFrames(edge), want / 2);
 }
 
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame
