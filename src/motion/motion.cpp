@@ -1165,12 +1165,23 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             const double mid = 0.5 * (lo + hi);
             (holds(mid, cur) ? lo : hi) = mid;
           }
-          const std::optional<glm::dvec3> slid =
-              holdPoint(hand, side, poseAt(w, hi, hand), f, key, cur, kb.config(), cfg,
-                        cfg.holdPressFraction, cfg.holdSlideTries, true);
+          // Just after the strike (within twice minPressSec) the key stays fully down where the
+          // pad can keep it so by sliding on it, and where it struck until the last moment it
+          // still reaches there: only then does it go shallower.
+          const bool justStruck = hi <= on + 2 * minPress;
+          std::optional<glm::dvec3> slid;
+          if (justStruck) {
+            slid = holdPoint(hand, side, poseAt(w, hi, hand), f, key, cur, kb.config(), cfg, cfg.pressFraction,
+                             cfg.holdSlideTries, true);
+          }
+          if (!slid) {
+            slid = holdPoint(hand, side, poseAt(w, hi, hand), f, key, cur, kb.config(), cfg, cfg.holdPressFraction,
+                             cfg.holdSlideTries, true);
+          }
           if (slid) {
-            holdAt.push_back({hi, *slid});
             double e = 0.0;
+            if (justStruck && lo > lastT + 1e-6) holdKeys.push_back(solveAt(lo, cur, e));
+            holdAt.push_back({hi, *slid});
             holdKeys.push_back(solveAt(hi, *slid, e));
             lastT = hi;
             last = wristAt(hi);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "app/common.h"
@@ -178,6 +179,35 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
   EXPECT_LE(collisions, 220);
   EXPECT_LE(accidental, 60);
   EXPECT_LE(peak, 12.0);
+}
+
+// Every note the check finds not pressed at its onset is one the motion named as a note it
+// could not play as asked (and why), in every corpus score: none is missed unannounced, e.g. by
+// a strike moved on its key that goes in less deep than the check asks.
+TEST(MotionCheck, EveryMissedNoteIsOneTheMotionNamed) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "scores")) {
+    if (e.is_regular_file() && e.path().extension() == ".mid") files.push_back(e.path());
+  }
+  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "performances")) {
+    if (e.is_regular_file() && e.path().filename() == "midi_score.mid") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  const HandModel hand = loadHand("adult-medium");
+  const Keyboard kb = loadKeyboard("");
+  MotionCheckConfig all;
+  all.maxListed = 100000;
+  for (const auto& f : files) {
+    const Planned x = planFile(f, hand);
+    const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand);
+    const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m, all);
+    std::set<std::string> named;
+    for (const std::string& c : m.notesOfConcern) named.insert(c.substr(0, c.find(" (")));
+    for (const std::string& miss : r.inaccurate) {
+      EXPECT_TRUE(named.count(miss.substr(0, miss.find(" (")))) << f.filename() << ": " << miss;
+    }
+  }
 }
 
 // Chopin's study op. 10 no. 3, bar 21 (score MIDI), right hand: Ab3 and E4 struck with the
