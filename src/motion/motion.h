@@ -101,7 +101,7 @@ struct MotionConfig {
   // A held key may be kept down this shallow (a share of its travel; the check counts a key as
   // down from half its travel) where the hand has moved on.
   double holdPressFraction = 0.65;
-  double strikePressFraction = 0.88;  // the same for a strike point moved on its key (check: 80 %)
+  double strikePressFraction = 0.82;  // the same for a strike point moved on its key (check: 80 %)
   int holdSlideTries = 12;   // nearest points of the key tried when the pad must slide
   int strikeMoveTries = 40;  // ... and when the strike point is out of reach
   // The hand rolls toward the thumb by this much while the thumb plays (the wrist turns to let
