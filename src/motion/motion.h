@@ -102,7 +102,7 @@ struct MotionConfig {
   // down from half its travel) where the hand has moved on.
   double holdPressFraction = 0.65;
   double strikePressFraction = 0.82;  // the same for a strike point moved on its key (check: 80 %)
-  int holdSlideTries = 12;   // nearest points of the key tried when the pad must slide
+  int holdSlideTries = 16;   // nearest points of the key tried when the pad must slide
   int strikeMoveTries = 40;  // ... and when the strike point is out of reach
   // The hand rolls toward the thumb by this much while the thumb plays (the wrist turns to let
   // the thumb pass under).

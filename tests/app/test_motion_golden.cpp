@@ -172,8 +172,8 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               "collisions %ld (thumb-under contacts %ld), accidental %ld, peak hand speed %.2f m/s\n",
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
-  // Guards against losing ground on the whole corpus (the figures of this version: 99.69 %,
-  // 166 colliding finger pairs x frames, 27 accidental presses, out of about 370,000 frames;
+  // Guards against losing ground on the whole corpus (the figures of this version: 99.70 %,
+  // 202 colliding finger pairs x frames, 22 accidental presses, out of about 370,000 frames;
   // peak hand speed 7.6 m/s).
   EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.5);
   EXPECT_LE(collisions, 220);
@@ -210,40 +210,72 @@ TEST(MotionCheck, EveryMissedNoteIsOneTheMotionNamed) {
   }
 }
 
+// Frames in which a note of a corpus file (found by hand, key and onset) is down under its
+// planned finger, motion planned over the note's time only.
+struct HeldNote {
+  Planned x;
+  std::size_t note = 0;
+};
+HeldNote findNote(const std::filesystem::path& file, Hand h, int pitch, double onsetSec) {
+  HeldNote r{planFile(file, loadHand("adult-medium")), 0};
+  const auto& ns = r.x.lp.piece.notes;
+  r.note = ns.size();
+  for (std::size_t i = 0; i < ns.size(); ++i) {
+    if (ns[i].hand == h && ns[i].pitch == pitch && std::abs(ns[i].onsetSec - onsetSec) < 0.01) r.note = i;
+  }
+  return r;
+}
+int heldFrames(const HeldNote& h, const MotionConfig& cfg) {
+  const Note& n = h.x.lp.piece.notes[h.note];
+  const Keyboard kb = loadKeyboard("");
+  const HandModel hand = loadHand("adult-medium");
+  MotionConfig c = cfg;
+  c.framesFromSec = n.onsetSec;
+  c.framesToSec = n.offsetSec;
+  const Motion m = planMotion(h.x.lp.piece, h.x.plan.finger, kb, hand, c);
+  const KeyGeometry& key = kb.key(n.pitch);
+  int count = 0;
+  for (const auto& frame : (n.hand == Hand::Left ? m.left : m.right).frames) {
+    const glm::dvec3 pad = padPosition(hand, n.hand, HandPose::fromParams(frame), h.x.plan.finger[h.note] - 1);
+    if (keyUnder(kb, pad.x, pad.y) == n.pitch && key.topZMm - pad.z >= 0.5 * key.travelMm) ++count;
+  }
+  return count;
+}
+
 // Chopin's study op. 10 no. 3, bar 21 (score MIDI), right hand: Ab3 and E4 struck with the
 // index and little finger, stretched, after B3 with the thumb, and held 1.8 s while the hand's
 // roll toward the thumb eases out. The wrist keeps inside the edges of the range where the
 // inverse kinematics reaches them, so the index keeps Ab3; at the range's edge it loses it.
 TEST(MotionCheck, AStretchedHeldChordKeepsItsKeysAsTheHandTurns) {
   KENBAN_REQUIRE_CORPUS(corpus);
-  const Planned x = planFile(corpus / "performances/asap/Chopin/Etudes_op_10/3/midi_score.mid", loadHand("adult-medium"));
-  const auto& ns = x.lp.piece.notes;
-  std::size_t ab = ns.size();
-  for (std::size_t i = 0; i < ns.size(); ++i) {
-    if (ns[i].hand == Hand::Right && ns[i].pitch == 56 && std::abs(ns[i].onsetSec - 69.261) < 0.01) ab = i;
-  }
-  ASSERT_LT(ab, ns.size()) << "Ab3 at 69.26 s not found";
-  ASSERT_EQ(x.plan.finger[ab], 2);
-  const Keyboard kb = loadKeyboard("");
-  const HandModel hand = loadHand("adult-medium");
-  const KeyGeometry& key = kb.key(56);
-  auto heldFrames = [&](const MotionConfig& cfg) {
-    MotionConfig c = cfg;
-    c.framesFromSec = ns[ab].onsetSec;
-    c.framesToSec = ns[ab].offsetSec;
-    const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand, c);
-    int n = 0;
-    for (const auto& frame : m.right.frames) {
-      const glm::dvec3 pad = padPosition(hand, Hand::Right, HandPose::fromParams(frame), 1);
-      if (keyUnder(kb, pad.x, pad.y) == 56 && key.topZMm - pad.z >= 0.5 * key.travelMm) ++n;
-    }
-    return n;
-  };
-  const int want = static_cast<int>((ns[ab].offsetSec - ns[ab].onsetSec - 0.2) * 120.0);
-  EXPECT_GE(heldFrames(MotionConfig{}), want);
-  MotionConfig edge;
+  const HeldNote ab = findNote(corpus / "performances/asap/Chopin/Etudes_op_10/3/midi_score.mid", Hand::Right, 56, 69.261);
+  ASSERT_LT(ab.note, ab.x.lp.piece.notes.size()) << "Ab3 at 69.26 s not found";
+  ASSERT_EQ(ab.x.plan.finger[ab.note], 2);
+  const Note& n = ab.x.lp.piece.notes[ab.note];
+  const int want = static_cast<int>((n.offsetSec - n.onsetSec - 0.2) * 120.0);
+  EXPECT_GE(heldFrames(ab, MotionConfig{}), want);
+  // (With only the nearest points of the key to slide to, where the edge alone decides.)
+  MotionConfig inside;
+  inside.holdSlideTries = 12;
+  EXPECT_GE(heldFrames(ab, inside), want);
+  MotionConfig edge = inside;
   edge.reachInsideMm = 1.0;
-  EXPECT_LT(heldFrames(edge), want / 2);
+  EXPECT_LT(heldFrames(ab, edge), want / 2);
+}
+
+// Bach's prelude BWV 846 (score MIDI), bar 15, left hand: E3 held a second by the little finger
+// while the hand moves on with the arpeggio; the pad keeps the key by sliding on it, front to
+// back too (8 mm), where the nearest few points of the key no longer do.
+TEST(MotionCheck, AHeldKeyIsKeptBySlidingFrontToBack) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const HeldNote e = findNote(corpus / "performances/asap/Bach/Prelude/bwv_846/midi_score.mid", Hand::Left, 52, 28.0);
+  ASSERT_LT(e.note, e.x.lp.piece.notes.size()) << "E3 at 28 s not found";
+  const Note& n = e.x.lp.piece.notes[e.note];
+  const int want = static_cast<int>((n.offsetSec - n.onsetSec - 0.2) * 120.0);
+  EXPECT_GE(heldFrames(e, MotionConfig{}), want);
+  MotionConfig near;
+  near.holdSlideTries = 12;
+  EXPECT_LT(heldFrames(e, near), want / 2);
 }
 
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame
