@@ -529,9 +529,13 @@ TEST(Motion, AChordsLongerNotesStayDownAfterItsFirstRelease) {
   const int want = static_cast<int>((2.64 - 0.5 - 0.2) * m.fps);
   const int dSharp = framesPressed(m, Hand::Right, 4, 63, 0.5);
   EXPECT_GE(dSharp, want);
-  // Held only until the chord's first release, the ring finger loses D#4 when the hand moves
-  // back for the index's B3.
-  MotionConfig chordOnly;
+  // Where its pad may slide to the nearest few points of the key only, D#4 stays down too; but
+  // held only until the chord's first release, the ring finger then loses it when the hand
+  // moves back for the index's B3.
+  MotionConfig longer;
+  longer.holdSlideTries = 12;
+  EXPECT_GE(framesPressed(planFingered(p, fingers, longer).m, Hand::Right, 4, 63, 0.5), want);
+  MotionConfig chordOnly = longer;
   chordOnly.keepLonger = false;
   EXPECT_LT(framesPressed(planFingered(p, fingers, chordOnly).m, Hand::Right, 4, 63, 0.5), want);
 }
