@@ -31,6 +31,20 @@ Planned planFile(const std::filesystem::path& p, const HandModel& hand) {
   return x;
 }
 
+// Every score of the corpus: the MIDI files under scores/ and the score MIDI files of
+// performances/, sorted.
+std::vector<std::filesystem::path> corpusScores(const std::filesystem::path& corpus) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "scores")) {
+    if (e.is_regular_file() && e.path().extension() == ".mid") files.push_back(e.path());
+  }
+  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "performances")) {
+    if (e.is_regular_file() && e.path().filename() == "midi_score.mid") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 std::vector<std::vector<double>> parseCsv(const std::string& text) {
   std::vector<std::vector<double>> rows;
   std::istringstream in(text);
@@ -130,14 +144,7 @@ TEST(MotionSmoothness, JointVelocityIsContinuous) {
 // at its onset by its finger, frame F1 at least 0.99; no piece may break a joint limit.
 TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
   KENBAN_REQUIRE_CORPUS(corpus);
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "scores")) {
-    if (e.is_regular_file() && e.path().extension() == ".mid") files.push_back(e.path());
-  }
-  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "performances")) {
-    if (e.is_regular_file() && e.path().filename() == "midi_score.mid") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = corpusScores(corpus);
   ASSERT_GE(files.size(), 20u);
   const HandModel hand = loadHand("adult-medium");
   const Keyboard kb = loadKeyboard("");
@@ -186,14 +193,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
 // a strike moved on its key that goes in less deep than the check asks.
 TEST(MotionCheck, EveryMissedNoteIsOneTheMotionNamed) {
   KENBAN_REQUIRE_CORPUS(corpus);
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "scores")) {
-    if (e.is_regular_file() && e.path().extension() == ".mid") files.push_back(e.path());
-  }
-  for (const auto& e : std::filesystem::recursive_directory_iterator(corpus / "performances")) {
-    if (e.is_regular_file() && e.path().filename() == "midi_score.mid") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = corpusScores(corpus);
   const HandModel hand = loadHand("adult-medium");
   const Keyboard kb = loadKeyboard("");
   MotionCheckConfig all;
