@@ -100,8 +100,8 @@ std::string checkText(const MotionCheckReport& r) {
                 "  accidental presses   %6ld\n"
                 "  peak hand speed      right %.2f m/s, left %.2f m/s\n",
                 100.0 * r.accuracy(), r.notesAccurate, r.notes, r.f1, r.precision, r.recall,
-                r.framesScored, r.nonFiniteFrames, r.jointViolations, r.collisions, r.thumbUnderContacts, r.accidentalPresses,
-                r.peakSpeedRightMps, r.peakSpeedLeftMps);
+                r.framesScored, r.nonFiniteFrames, r.jointViolations, r.collisions, r.thumbUnderContacts,
+                r.accidentalPresses, r.peakSpeedRightMps, r.peakSpeedLeftMps);
   std::string s = buf;
   const long missed = r.missedRestrike + r.missedFingerMoves + r.missedEdges + r.missedLetGo;
   std::snprintf(buf, sizeof buf,

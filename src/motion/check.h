@@ -46,12 +46,12 @@ struct MotionCheckReport {
   long missedRestrike = 0, missedFingerMoves = 0, missedEdges = 0, missedLetGo = 0;
   // The notes that lose the most time to being let go early, with the time.
   std::vector<std::string> letGoNotes;
-  // Joints outside their range (frames x joints), finger capsules overlapping (frames x pairs),
-  // pads below a key's top over a key the finger is not playing (frames x fingers).
   // Frames (x hands) with a parameter that is not a finite number: the hand is not drawn
   // there, and the frame counts for nothing else.
   long nonFiniteFrames = 0;
   std::vector<std::string> nonFiniteExamples;
+  // Joints outside their range (frames x joints), finger capsules overlapping (frames x pairs),
+  // pads below a key's top over a key the finger is not playing (frames x fingers).
   long jointViolations = 0;
   // Collisions: capsules of two fingers overlapping, except where the thumb passes under a
   // finger with vertical clearance: at every overlap, the thumb's axis lies below the finger's

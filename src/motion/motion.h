@@ -71,14 +71,10 @@ struct MotionConfig {
   // front-back; this sets depth.longerHoldSec).
   bool keepLonger = true;
   double keepLongerMinSec = 0.05;
-  // Held chords and keys keep the wrist this far inside the edges of the lateral range where the
-  // inverse kinematics reaches them (at most a quarter of its width), from this long after the
-  // strike: at an edge a finger is at its spread's limit, and the slightest turn of the hand
-  // would take the key from it. The strike itself may stand anywhere in the range.
-  double holdInsideMm = 3.0;
-  double holdInsideFromSec = 0.02;
   // The lateral ranges where the inverse kinematics reaches a chord (or held keys with new
-  // notes) keep this far inside their edges (at most a quarter of their width, at least 1 mm).
+  // notes) keep this far inside their edges (at most a quarter of their width, at least 1 mm):
+  // at an edge a finger is at its spread's limit, and the slightest turn of the hand while it
+  // holds its key would take the key from it.
   double reachInsideMm = 3.0;
   // While a chord is held, the wrist keeps within this of where each pad struck (front-back).
   double holdSlackMm = 4.0;
