@@ -1169,15 +1169,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           // pad can keep it so by sliding on it, and where it struck until the last moment it
           // still reaches there: only then does it go shallower.
           const bool justStruck = hi <= on + 2 * minPress;
+          const HandPose atHi = poseAt(w, hi, hand);
+          auto slideTo = [&](double shallowest) {
+            return holdPoint(hand, side, atHi, f, key, cur, kb.config(), cfg, shallowest, cfg.holdSlideTries, true);
+          };
           std::optional<glm::dvec3> slid;
-          if (justStruck) {
-            slid = holdPoint(hand, side, poseAt(w, hi, hand), f, key, cur, kb.config(), cfg, cfg.pressFraction,
-                             cfg.holdSlideTries, true);
-          }
-          if (!slid) {
-            slid = holdPoint(hand, side, poseAt(w, hi, hand), f, key, cur, kb.config(), cfg, cfg.holdPressFraction,
-                             cfg.holdSlideTries, true);
-          }
+          if (justStruck) slid = slideTo(cfg.pressFraction);
+          if (!slid) slid = slideTo(cfg.holdPressFraction);
           if (slid) {
             double e = 0.0;
             if (justStruck && lo > lastT + 1e-6) holdKeys.push_back(solveAt(lo, cur, e));
