@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "app/app.h"
+#include "midi_io/musicxml.h"
 #include "midi_io/smf.h"
 #include "music/hand_split.h"
 #include "music/pig.h"
@@ -68,14 +69,20 @@ LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool str
       out.handMethod = "PIG channel column";
       return out;
     }
-    if (ext != ".mid" && ext != ".midi" && ext != ".kar" && ext != ".rmi" && ext != ".smf") {
+    if (ext == ".musicxml" || ext == ".xml" || ext == ".mxl") {
+      Result<Piece> p = midi::readMusicXmlFile(*path);
+      if (!p) throw InputError(p.error().toString());
+      out.piece = std::move(p.value());
+      out.kind = "musicxml";
+    } else if (ext == ".mid" || ext == ".midi" || ext == ".kar" || ext == ".rmi" || ext == ".smf") {
+      Result<midi::SmfFile> f = midi::readSmfFile(*path, mode);
+      if (!f) throw InputError(f.error().toString());
+      out.piece = midi::smfToPiece(f.value());
+      out.kind = "midi";
+    } else {
       throw InputError(path->string() + ": unknown file type '" + ext +
-                       "' (expected .mid, .midi, .kar, .rmi, or a PIG .txt)");
+                       "' (expected .mid, .midi, .kar, .rmi, .musicxml, .xml, or a PIG .txt)");
     }
-    Result<midi::SmfFile> f = midi::readSmfFile(*path, mode);
-    if (!f) throw InputError(f.error().toString());
-    out.piece = midi::smfToPiece(f.value());
-    out.kind = "midi";
   }
   HandSplitReport rep = assignHands(out.piece);
   out.handMethod = rep.summary();

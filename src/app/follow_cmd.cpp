@@ -318,7 +318,7 @@ CLI::App* addFollowCommand(CLI::App& app, FollowArgs& a) {
       "follow", "Follow a player at a MIDI keyboard (or a MIDI file replayed as if played live) through "
                 "a piece, with no window: a verdict and the planned finger for every note, the take "
                 "recorded with its statistics");
-  sub->add_option("--piece", a.piece, "The piece practised (MIDI or PIG file); without it, free play");
+  sub->add_option("--piece", a.piece, "The piece practised (MIDI, MusicXML or PIG file); without it, free play");
   sub->add_option("--input", a.input,
                   "MIDI input port: its number, its name or part of it; default the one used last "
                   "(JACK: our own port kenban:in is open as well, for a sender to connect to)");

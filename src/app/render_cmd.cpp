@@ -120,14 +120,15 @@ Checked check(const RenderArgs& a) {
     }
   }
   c.piece = loadPiece(a.piece.empty() ? std::nullopt : std::optional<fs::path>(a.piece), false);
+  // A piece that is not a MIDI file (MusicXML, PIG) is played as written, through the SMF writer.
+  const bool pieceAsWritten = a.replay.empty() && !a.piece.empty() && c.piece->kind != "midi";
   Result<midi::SmfFile> replay =
       !a.replay.empty()   ? midi::readSmfFile(a.replay, midi::SmfMode::Lenient)
+      : pieceAsWritten    ? Result<midi::SmfFile>(midi::pieceToSmf(c.piece->piece))
       : !a.piece.empty()  ? midi::readSmfFile(a.piece, midi::SmfMode::Lenient)
                           : midi::readSmf(kDefaultPieceMid());
   if (!replay) {
-    if (a.replay.empty() && !a.piece.empty()) {
-      throw InputError("--piece " + a.piece + ": to be played it must be a MIDI file (or give --replay FILE)");
-    }
+    if (a.replay.empty() && !a.piece.empty()) throw InputError("--piece " + replay.error().toString());
     throw InputError("--replay " + replay.error().toString());
   }
   c.replay = std::make_shared<const midi::SmfFile>(std::move(replay.value()));
@@ -167,7 +168,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& a) {
   CLI::App* sub = app.add_subcommand(
       "render", "Draw the window's picture with no display: PNG frames into a folder, or a video through "
                 "ffmpeg (optionally with the sound, rendered by fluidsynth)");
-  sub->add_option("--piece", a.piece, "The piece (MIDI or PIG file); default the built-in piece (BWV 846)");
+  sub->add_option("--piece", a.piece, "The piece (MIDI, MusicXML or PIG file); default the built-in piece (BWV 846)");
   sub->add_option("--replay", a.replay, "The performance replayed (a take or any MIDI file); default the piece as written");
   sub->add_option("--out", a.out, "Write PNG frames (frame_000000.png ...) into this folder (new or empty)");
   sub->add_option("--video", a.video, "Write an H.264 video (.mp4) through ffmpeg instead of frames");

@@ -458,7 +458,7 @@ bool showNoGl33(const WindowArgs& a, const Checked& c, const std::string& why) {
 }  // namespace
 
 void addWindowOptions(CLI::App& app, WindowArgs& a) {
-  app.add_option("--piece", a.piece, "The window: the piece to open (MIDI or PIG file); default the built-in piece");
+  app.add_option("--piece", a.piece, "The window: the piece to open (MIDI, MusicXML or PIG file); default the built-in piece");
   app.add_option("--replay", a.replay, "The window: replay this take or MIDI file as if played live, at once (Demo)");
   app.add_option("--mode", a.mode, "The window: start at once in this mode: wait, follow, play-along or free");
   app.add_option("--speed", a.speed, "The window: the replay's speed factor; default 1");

@@ -81,12 +81,22 @@ TEST(Cli, BadInputGetsStatus2AndAMessageNamingThePlace) {
                            "1\t0.5\t1.0\tH4\t64\t64\t0\t2\n";
   const auto badHand = dir / "hand.toml";
   std::ofstream(badHand) << "name = \"x\"\n";
+  const auto badXml = dir / "bad.musicxml";
+  std::ofstream(badXml) << "<?xml version=\"1.0\"?>\n<score-partwise>\n<part id=\"P1\"><measure>\n"
+                           "<note><pitch><step>C</step><octave>4</octave></pitch><duration>1</duration></note>\n"
+                           "</measure></part></score-partwise>\n";
+  std::ofstream(dir / "x.doc") << "a letter";
+  const auto zipped = dir / "zipped.mxl";
+  std::ofstream(zipped) << "PK\x03\x04 not read";
   struct Case {
     std::string args, needle;
   };
   const Case cases[] = {
       {"plan " + notMidi.string(), notMidi.string()},
       {"plan " + badPig.string(), badPig.string() + ":3"},
+      {"plan " + badXml.string(), badXml.string() + ":4: a <duration> before any <divisions>"},
+      {"plan " + zipped.string(), "compressed MusicXML"},
+      {"plan " + (dir / "x.doc").string(), "unknown file type"},
       {"plan " + (dir / "missing.mid").string(), "no such file"},
       {"plan " + dir.string(), "folder"},
       {"plan --hand " + badHand.string(), badHand.string()},
@@ -110,6 +120,30 @@ TEST(Cli, BadInputGetsStatus2AndAMessageNamingThePlace) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, PlanReadsMusicXmlScoresWithHandsFromTheStavesAndWrittenFingerings) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const auto in = corpus / "performances" / "asap" / "Bach" / "Prelude" / "bwv_846" / "xml_score.musicxml";
+  CliRun r = run("plan " + in.string() + " --no-list --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["right"]["notes"].get<int>() + j["left"]["notes"].get<int>(), 549);
+  EXPECT_EQ(j["left"]["span_violations"].get<int>(), 0);
+  // A written fingering is kept, even one the plan would not choose: E4 with 5, then F4 G4.
+  const auto dir = tempDir();
+  const auto fingered = dir / "fingered.musicxml";
+  std::ofstream(fingered) << "<score-partwise><part-list><score-part id=\"P\"><part-name>RH</part-name></score-part>"
+                             "</part-list><part id=\"P\"><measure><attributes><divisions>1</divisions></attributes>"
+                             "<note><pitch><step>E</step><octave>4</octave></pitch><duration>1</duration><notations>"
+                             "<technical><fingering>5</fingering></technical></notations></note>"
+                             "<note><pitch><step>F</step><octave>4</octave></pitch><duration>1</duration></note>"
+                             "<note><pitch><step>G</step><octave>4</octave></pitch><duration>1</duration></note>"
+                             "</measure></part></score-partwise>";
+  CliRun free = run("plan " + fingered.string() + " --json");
+  ASSERT_EQ(free.status, 0) << free.out;
+  EXPECT_EQ(nlohmann::json::parse(free.out)["fingers"][0].get<int>(), 5) << free.out;
   std::filesystem::remove_all(dir);
 }
 

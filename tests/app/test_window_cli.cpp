@@ -273,6 +273,18 @@ TEST(WindowCli, BadInputGetsStatus2AndWritesNothing) {
 
 // --- kenban render -------------------------------------------------------------------------------
 
+// A piece that is no MIDI file (here a MusicXML score) is played as written when no replay is given.
+TEST(RenderCli, AMusicXmlPieceIsPlayedAsWritten) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  Sandbox box;
+  const fs::path out = box.dir / "frames";
+  const fs::path score = corpus / "performances/asap/Bach/Prelude/bwv_846/xml_score.musicxml";
+  CliRun r = box.run("render --piece " + quote(score) + " --out " + quote(out) + " --from 1 --to 1.5 --fps 10 --size 160x90");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("kenban render: 5 frames"), std::string::npos) << r.out;
+  EXPECT_EQ(listing(out).size(), 5u);
+}
+
 TEST(RenderCli, FramesIntoAFolderOnePngPerFrameAndTheCameraChangesThem) {
   Sandbox box;
   const fs::path player = box.dir / "player", top = box.dir / "top";

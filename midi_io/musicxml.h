@@ -1,0 +1,46 @@
+// MusicXML reading (partwise and timewise, uncompressed) into a Piece, on pugixml.
+// Sections: options, reading.
+//
+// What is read, and how it sounds:
+//  - pitched notes with their written spelling; rests, <backup> and <forward> move the time;
+//    <chord/> notes start with the note before them; cue notes are not played.
+//  - ties join their notes into one held note; a unison of two voices is one note; tuplets are in the
+//    durations already; staccato sounds half the written length, staccatissimo a quarter.
+//  - repeats (forward and backward barlines, times="N") and first/second endings are played out as a
+//    pianist plays them. D.C., D.S. and coda jumps are not followed: the music is read once through.
+//  - grace notes are played on the beat, a thirty-second note each (together at most half the note
+//    they lead to), and that note starts after them, as the classical style and score players do.
+//  - tempo from <sound tempo>, 120 quarters a minute until the first; velocity from the note's
+//    dynamics attribute (a percentage of forte, MIDI 90), else the part's last <sound dynamics>, else 64.
+//  - the damper pedal from <pedal type="start|stop|change"> and <sound damper-pedal>.
+//  - written fingerings (<technical><fingering>, 1..5; a second one marked substitution="yes" is a
+//    change on the held key) become the notes' fixed fingers.
+//  - hands: a part written on two staves (a grand staff) gives staff 1 to the right hand and staff 2 to
+//    the left; otherwise the parts are tracks named after their part names, for music/hand_split.
+//  - bars and beats from the measures and their time signatures.
+// The reader takes text, never a path; errors name the line and the problem.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "config/result.h"
+#include "music/piece.h"
+
+namespace kenban::midi {
+
+// --- options ------------------------------------------------------------------------------------
+struct MusicXmlOptions {
+  std::string name = "<memory>";  // the file name used in errors and warnings
+};
+
+// --- reading ------------------------------------------------------------------------------------
+// Parses a MusicXML document. A problem the music cannot be read past (not XML, not a score, a note
+// without a pitch it can name, a duration before <divisions>) is an error naming its line; what can
+// be read past (a tie that ends nothing, a fingering outside 1..5) becomes a warning in the Piece.
+Result<Piece> readMusicXml(std::string_view text, const MusicXmlOptions& options = {});
+// Reads a file from disk and parses it; errors name the path. Compressed .mxl files are refused with
+// a message that says so.
+Result<Piece> readMusicXmlFile(const std::filesystem::path& path);
+
+}  // namespace kenban::midi
