@@ -22,6 +22,8 @@ namespace {
 constexpr double kGraceQuarters = 0.125;    // a grace note sounds for a thirty-second note
 constexpr std::size_t kMaxPlayedMeasures = 100000;  // repeats of a corrupt file stay bounded
 constexpr int kMaxRepeatTimes = 16;
+constexpr double kMaxDurationQuarters = 10000.0;  // one note, rest, backup or forward
+constexpr double kMaxScoreQuarters = 1e6;         // the whole score played out (over five days at 120)
 
 // --- text helpers ----------------------------------------------------------------------------
 std::string_view trim(std::string_view s) {
@@ -188,7 +190,10 @@ class MeasureReader {
     const std::optional<double> v = parseNumber(d.child_value());
     if (!v || *v < 0) fail(d, "<duration> '" + std::string(trim(d.child_value())) + "' is not a length");
     if (st.divisions <= 0) fail(d, "a <duration> before any <divisions>");
-    return *v / st.divisions;
+    const double q = *v / st.divisions;
+    if (!(q <= kMaxDurationQuarters)) fail(d, "<duration> " + std::string(trim(d.child_value())) + " is longer than " +
+                                               std::to_string(static_cast<int>(kMaxDurationQuarters)) + " quarters");
+    return q;
   }
 
   void readAttributes(const pugi::xml_node& a, PartState& st, Measure& m) {
@@ -213,8 +218,8 @@ class MeasureReader {
         from = plus + 1;
       }
       const std::optional<int> type = parseInt(t.child_value("beat-type"));
-      if (!type || *type <= 0 || (*type & (*type - 1)) != 0) {
-        fail(t, "<beat-type> '" + std::string(trim(t.child_value("beat-type"))) + "' is not a power of two");
+      if (!type || *type <= 0 || *type > 64 || (*type & (*type - 1)) != 0) {
+        fail(t, "<beat-type> '" + std::string(trim(t.child_value("beat-type"))) + "' is not a power of two up to 64");
       }
       m.timeSig = std::make_pair(beats, *type);
     }
@@ -567,6 +572,9 @@ Piece readDocument(const pugi::xml_document& doc, const Lines& lines, const std:
   const std::vector<std::size_t> order = playOrder(layout, piece.warnings, name);
   std::vector<double> visitStartQ(order.size(), 0.0);
   for (std::size_t k = 1; k < order.size(); ++k) visitStartQ[k] = visitStartQ[k - 1] + lengthQ[order[k - 1]];
+  if (!order.empty() && visitStartQ.back() + lengthQ[order.back()] > kMaxScoreQuarters) {
+    throw XmlProblem{lines.of(root), "the score played out is longer than a million quarters"};
+  }
 
   std::vector<std::pair<double, double>> tempos;
   for (const auto& pm : measures) {
@@ -660,7 +668,9 @@ Piece readDocument(const pugi::xml_document& doc, const Lines& lines, const std:
     const bool compound = num > 3 && num % 3 == 0 && den >= 8;
     const double beatQ = 4.0 / den * (compound ? 3 : 1);
     piece.barStartsSec.push_back(clock.seconds(visitStartQ[k]));
-    for (double b = 0.0; b < len - 1e-6; b += beatQ) piece.beatStartsSec.push_back(clock.seconds(visitStartQ[k] + b));
+    for (double b = 0.0; b < len - 1e-6 && piece.beatStartsSec.size() < 16 * kMaxPlayedMeasures; b += beatQ) {
+      piece.beatStartsSec.push_back(clock.seconds(visitStartQ[k] + b));
+    }
   }
   return piece;
 }

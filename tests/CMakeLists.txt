@@ -87,9 +87,11 @@ if(TARGET kenban_live_figures)
   set_tests_properties(live_endurance_hour PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
-# A short fuzz run of the MIDI file reader (clang, libFuzzer, ASan + UBSan), part of the suite.
+# Short fuzz runs of the MIDI file and MusicXML readers (clang, libFuzzer, ASan + UBSan), part of
+# the suite. They share build-fuzz/, so they run one after the other.
 find_program(KENBAN_CLANGXX clang++)
 if(KENBAN_CLANGXX)
-  add_test(NAME fuzz_smf_short COMMAND ${CMAKE_SOURCE_DIR}/tools/fuzz_smf.sh 60)
-  set_tests_properties(fuzz_smf_short PROPERTIES TIMEOUT 900)
+  add_test(NAME fuzz_smf_short COMMAND ${CMAKE_SOURCE_DIR}/tools/fuzz.sh smf 60)
+  add_test(NAME fuzz_musicxml_short COMMAND ${CMAKE_SOURCE_DIR}/tools/fuzz.sh musicxml 45)
+  set_tests_properties(fuzz_smf_short fuzz_musicxml_short PROPERTIES TIMEOUT 900 RESOURCE_LOCK build_fuzz)
 endif()

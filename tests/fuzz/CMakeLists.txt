@@ -16,3 +16,13 @@ target_include_directories(fuzz_smf PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOUR
 target_compile_options(fuzz_smf PRIVATE ${KENBAN_FUZZ_FLAGS} -g)
 target_link_options(fuzz_smf PRIVATE ${KENBAN_FUZZ_FLAGS})
 kenban_warnings(fuzz_smf)
+
+find_package(pugixml REQUIRED)
+file(GLOB _fuzz_musicxml_src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/music/*.cpp)
+add_executable(fuzz_musicxml ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_musicxml.cpp ${CMAKE_SOURCE_DIR}/midi_io/musicxml.cpp
+                             ${_fuzz_musicxml_src})
+target_include_directories(fuzz_musicxml PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_compile_options(fuzz_musicxml PRIVATE ${KENBAN_FUZZ_FLAGS} -g)
+target_link_options(fuzz_musicxml PRIVATE ${KENBAN_FUZZ_FLAGS})
+target_link_libraries(fuzz_musicxml PRIVATE pugixml::pugixml)
+kenban_warnings(fuzz_musicxml)

@@ -273,6 +273,10 @@ TEST(MusicXml, BadDocumentsNameTheLineAndTheProblem) {
        "without a <duration>"},
       {score("<measure number=\"1\">\n<attributes><divisions>0</divisions></attributes></measure>"), 7, "<divisions> '0'"},
       {"<score-partwise><part-list/></score-partwise>", 1, "no part with measures"},
+      // Lengths a score cannot mean are refused, so nothing downstream runs for days.
+      {score("<measure number=\"1\">" + kAttr4 + "\n" + note("C", 4, 900000000) + "</measure>"), 7, "longer than 10000 quarters"},
+      {score("<measure number=\"1\"><attributes><divisions>1</divisions>\n<time><beats>3</beats><beat-type>3</beat-type></time></attributes></measure>"), 7,
+       "not a power of two"},
   };
   for (const Case& c : cases) {
     const LoadError e = fails(c.text);
