@@ -28,7 +28,7 @@ bool lessNoCase(const FileEntry& a, const FileEntry& b) {
 
 // --- kinds ---------------------------------------------------------------------------------------
 bool isReadableKind(const fs::path& file) {
-  static constexpr std::array<std::string_view, 8> kKinds = {".mid", ".midi", ".kar", ".smf",
+  static constexpr std::array<std::string_view, 9> kKinds = {".mid", ".midi", ".kar", ".rmi", ".smf",
                                                              ".txt", ".musicxml", ".xml", ".mxl"};
   const std::string ext = lower(file.extension().string());
   return std::find(kKinds.begin(), kKinds.end(), ext) != kKinds.end();

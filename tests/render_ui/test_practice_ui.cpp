@@ -266,7 +266,7 @@ class FileDialog : public PracticeUi {
     fs::create_directories(dir_ / "Alpha");
     fs::create_directories(dir_ / ".cache");
     for (const char* f : {"h.mxl", "a.mid", "B.MIDI", "c.kar", "d.smf", "e.txt", "f.musicxml", "G.XML",
-                          "skip.wav", "skip.pdf", "noext", ".hidden.mid", "hand.toml"}) {
+                          "i.rmi", "skip.wav", "skip.pdf", "noext", ".hidden.mid", "hand.toml"}) {
       std::ofstream(dir_ / f) << "x";
     }
     std::ofstream(dir_ / "Alpha" / "inner.mid") << "x";
@@ -284,7 +284,8 @@ TEST_F(FileDialog, ListsFoldersFirstThenTheKindsReadSorted) {
   std::vector<std::string> names;
   for (const FileEntry& e : list.entries()) names.push_back(e.name);
   const std::vector<std::string> expected = {"..",    "Alpha/", "zeta/",      "a.mid", "B.MIDI",
-                                             "c.kar", "d.smf",  "e.txt", "f.musicxml", "G.XML", "h.mxl"};
+                                             "c.kar", "d.smf",  "e.txt", "f.musicxml", "G.XML", "h.mxl",
+                                             "i.rmi"};
   EXPECT_EQ(names, expected);
   EXPECT_TRUE(list.entries()[0].parent);
   EXPECT_EQ(list.entries()[0].path, dir_.parent_path());
