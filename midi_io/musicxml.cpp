@@ -8,7 +8,7 @@
 #include <iterator>
 #include <map>
 #include <optional>
-#include <sstream>
+#include <type_traits>
 #include <vector>
 
 #include <pugixml.hpp>
@@ -32,23 +32,24 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::optional<double> parseNumber(std::string_view s) {
+// The whole of `s` (spaces around it and a leading '+' allowed) as a finite T, else nullopt.
+template <class T>
+std::optional<T> parseAs(std::string_view s) {
   s = trim(s);
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  double v = 0.0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-std::optional<int> parseInt(std::string_view s) {
-  s = trim(s);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  int v = 0;
+  T v{};
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
   return v;
 }
+std::optional<double> parseNumber(std::string_view s) { return parseAs<double>(s); }
+std::optional<int> parseInt(std::string_view s) { return parseAs<int>(s); }
+
+// MusicXML's dynamics are a percentage of forte, which is MIDI velocity 90.
+int velocityOfDynamics(double percent) { return std::clamp(static_cast<int>(std::lround(percent * 0.9)), 1, 127); }
 
 // Thrown inside the reader only; readMusicXml turns it into a LoadError.
 struct XmlProblem {
@@ -88,18 +89,33 @@ struct RawNote {
   std::string spelling;
 };
 
-struct Measure {
-  std::vector<RawNote> notes;
-  std::vector<std::pair<double, double>> tempos;  // (position in quarters, quarters a minute)
-  std::vector<std::pair<double, int>> pedals;     // (position in quarters, CC 64 value)
-  double lengthQ = 0.0;                           // the furthest the music in it reaches
-  std::optional<std::pair<int, int>> timeSig;     // set here
+// What a measure says of the score's form: its repeats, endings and time signature.
+struct BarForm {
+  std::optional<std::pair<int, int>> timeSig;  // set here
   bool forwardRepeat = false;
   bool backwardRepeat = false;
   int repeatTimes = 2;
   std::vector<int> endingStart;  // the passes this measure's ending is played on; empty = no ending starts
   bool endingStop = false;       // an ending ends at this measure
-  std::int64_t line = 0;
+};
+
+struct Measure {
+  std::vector<RawNote> notes;
+  std::vector<std::pair<double, double>> tempos;  // (position in quarters, quarters a minute)
+  std::vector<std::pair<double, int>> pedals;     // (position in quarters, CC 64 value)
+  double lengthQ = 0.0;                           // the furthest the music in it reaches
+  BarForm form;
+};
+
+// Where the reading of one measure stands: the time, the last note's start for <chord/>, and the
+// grace notes waiting for the note they lead to.
+struct MeasureCursor {
+  double q = 0.0;             // quarters from the measure start
+  double lastStart = 0.0;     // the start of the last note, for <chord/>
+  double lastDelay = 0.0;     // how far grace notes put that note after its beat
+  double chordShorten = 1.0;  // the staccato of the chord being read
+  std::vector<std::size_t> graces;  // indices into Measure::notes
+  std::vector<bool> graceNewSlot;   // whether each starts a new slot (not a grace chord)
 };
 
 struct PartState {
@@ -130,51 +146,30 @@ class MeasureReader {
 
   Measure read(const pugi::xml_node& content, PartState& st) {
     Measure m;
-    m.line = lines_.of(content);
-    double cursor = 0.0;        // quarters from the measure start
-    double lastStart = 0.0;     // the start of the last note, for <chord/>
-    double lastDelay = 0.0;     // how far grace notes put that note after its beat
-    std::vector<std::size_t> graces;  // grace notes waiting for the note they lead to
-    std::vector<bool> graceNewSlot;   // whether each starts a new slot (not a grace chord)
-    // Places the waiting grace notes on the beat at `beatQ`, each slot a thirty-second note (at most
-    // half the principal's `principalQ` between them); returns how far they put the principal after.
-    const auto placeGraces = [&](double beatQ, double principalQ) {
-      int slots = 0;
-      for (bool b : graceNewSlot) slots += b ? 1 : 0;
-      const double each = principalQ > 0 ? std::min(kGraceQuarters, principalQ / (2.0 * slots)) : kGraceQuarters;
-      int slot = -1;
-      for (std::size_t k = 0; k < graces.size(); ++k) {
-        if (graceNewSlot[k]) ++slot;
-        m.notes[graces[k]].posQ = beatQ + slot * each;
-        m.notes[graces[k]].durQ = each;
-      }
-      graces.clear();
-      graceNewSlot.clear();
-      return slots * each;
-    };
-    for (pugi::xml_node c : content.children()) {
-      const std::string_view tag = c.name();
+    MeasureCursor c;
+    for (pugi::xml_node e : content.children()) {
+      const std::string_view tag = e.name();
       if (tag == "attributes") {
-        readAttributes(c, st, m);
+        readAttributes(e, st, m);
       } else if (tag == "backup" || tag == "forward") {
-        const double d = duration(c, st);
-        cursor += tag == "backup" ? -d : d;
-        if (cursor < -1e-9) {
-          warn(c, "<backup> goes back past the start of the measure; it stops there");
-          cursor = 0.0;
+        const double d = duration(e, st);
+        c.q += tag == "backup" ? -d : d;
+        if (c.q < -1e-9) {
+          warn(e, "<backup> goes back past the start of the measure; it stops there");
+          c.q = 0.0;
         }
       } else if (tag == "note") {
-        readNote(c, st, m, cursor, lastStart, lastDelay, graces, graceNewSlot, placeGraces);
+        readNote(e, st, m, c);
       } else if (tag == "direction") {
-        readDirection(c, cursor, st, m);
+        readDirection(e, c.q, st, m);
       } else if (tag == "sound") {
-        readSound(c, cursor, st, m);
+        readSound(e, c.q, st, m);
       } else if (tag == "barline") {
-        readBarline(c, m);
+        readBarline(e, m.form);
       }
-      m.lengthQ = std::max(m.lengthQ, cursor);
+      m.lengthQ = std::max(m.lengthQ, c.q);
     }
-    if (!graces.empty()) placeGraces(cursor, 0.0);
+    if (!c.graces.empty()) placeGraces(m, c, 0.0);
     return m;
   }
 
@@ -183,6 +178,23 @@ class MeasureReader {
     if (warnings_.size() < 100) warnings_.push_back(name_ + ":" + std::to_string(lines_.of(n)) + ": " + what);
   }
   [[noreturn]] void fail(const pugi::xml_node& n, const std::string& what) { throw XmlProblem{lines_.of(n), what}; }
+
+  // Places the waiting grace notes on the beat at c.q, each slot a thirty-second note (at most
+  // half the principal's `principalQ` between them); returns how far they put the principal after.
+  static double placeGraces(Measure& m, MeasureCursor& c, double principalQ) {
+    int slots = 0;
+    for (bool b : c.graceNewSlot) slots += b ? 1 : 0;
+    const double each = principalQ > 0 ? std::min(kGraceQuarters, principalQ / (2.0 * slots)) : kGraceQuarters;
+    int slot = -1;
+    for (std::size_t k = 0; k < c.graces.size(); ++k) {
+      if (c.graceNewSlot[k]) ++slot;
+      m.notes[c.graces[k]].posQ = c.q + slot * each;
+      m.notes[c.graces[k]].durQ = each;
+    }
+    c.graces.clear();
+    c.graceNewSlot.clear();
+    return slots * each;
+  }
 
   double duration(const pugi::xml_node& holder, const PartState& st) {
     const pugi::xml_node d = holder.child("duration");
@@ -221,28 +233,26 @@ class MeasureReader {
       if (!type || *type <= 0 || *type > 64 || (*type & (*type - 1)) != 0) {
         fail(t, "<beat-type> '" + std::string(trim(t.child_value("beat-type"))) + "' is not a power of two up to 64");
       }
-      m.timeSig = std::make_pair(beats, *type);
+      m.form.timeSig = std::make_pair(beats, *type);
     }
   }
 
-  void readNote(const pugi::xml_node& n, PartState& st, Measure& m, double& cursor, double& lastStart,
-                double& lastDelay, std::vector<std::size_t>& graces, std::vector<bool>& graceNewSlot,
-                const auto& placeGraces) {
+  void readNote(const pugi::xml_node& n, PartState& st, Measure& m, MeasureCursor& c) {
     const bool grace = static_cast<bool>(n.child("grace"));
     const bool chord = static_cast<bool>(n.child("chord"));
     const bool cue = static_cast<bool>(n.child("cue"));
     double d = 0.0;
-    double start = cursor;
+    double start = c.q;
     if (!grace) {
       d = duration(n, st);
       if (chord) {
-        start = lastStart;
-        d = std::max(0.0, d - lastDelay);
+        start = c.lastStart;
+        d = std::max(0.0, d - c.lastDelay);
       } else {
-        lastDelay = graces.empty() ? 0.0 : placeGraces(cursor, d);
-        lastStart = start = cursor + lastDelay;
-        cursor += d;
-        d -= lastDelay;
+        c.lastDelay = c.graces.empty() ? 0.0 : placeGraces(m, c, d);
+        c.lastStart = start = c.q + c.lastDelay;
+        c.q += d;
+        d -= c.lastDelay;
       }
     }
     if (cue || n.child("rest") || n.child("unpitched")) return;
@@ -275,7 +285,7 @@ class MeasureReader {
     r.velocity = st.velocity;
     if (pugi::xml_attribute dyn = n.attribute("dynamics")) {
       if (const std::optional<double> v = parseNumber(dyn.value()); v && *v >= 0) {
-        r.velocity = std::clamp(static_cast<int>(std::lround(*v * 0.9)), 1, 127);
+        r.velocity = velocityOfDynamics(*v);
       }
     }
     if (std::abs(alterSemis) <= 2) {
@@ -287,19 +297,18 @@ class MeasureReader {
       if (!v || *v < 1) fail(s, "<staff> '" + std::string(trim(s.child_value())) + "' is not a staff number");
       r.staff = *v;
     }
-    bool anyTie = false;
-    for (pugi::xml_node t : n.children("tie")) {
-      anyTie = true;
-      const std::string_view type = t.attribute("type").value();
-      r.tieStart |= type == "start";
-      r.tieStop |= type == "stop";
-    }
-    if (!anyTie) {  // some writers give only the notated ties
-      for (pugi::xml_node t : n.child("notations").children("tied")) {
+    // The sounding ties, or where a writer gives none, the notated ones.
+    const auto ties = [&](auto nodes) {
+      for (pugi::xml_node t : nodes) {
         const std::string_view type = t.attribute("type").value();
         r.tieStart |= type == "start";
         r.tieStop |= type == "stop";
       }
+    };
+    if (n.child("tie")) {
+      ties(n.children("tie"));
+    } else {
+      ties(n.child("notations").children("tied"));
     }
     readFingering(n, r);
     // Staccato shortens the note; a chord's notes share the marking of any of them.
@@ -308,13 +317,13 @@ class MeasureReader {
       if (art.child("staccatissimo")) shorten = 0.25;
       else if (art.child("staccato") || art.child("spiccato")) shorten = 0.5;
     }
-    if (chord && shorten == 1.0) shorten = chordShorten_;
-    if (!grace && !chord) chordShorten_ = shorten;
+    if (chord && shorten == 1.0) shorten = c.chordShorten;
+    if (!grace && !chord) c.chordShorten = shorten;
     r.durQ *= shorten;
     m.notes.push_back(std::move(r));
     if (grace) {
-      graces.push_back(m.notes.size() - 1);
-      graceNewSlot.push_back(!chord || graces.size() == 1);
+      c.graces.push_back(m.notes.size() - 1);
+      c.graceNewSlot.push_back(!chord || c.graces.size() == 1);
     }
   }
 
@@ -362,7 +371,7 @@ class MeasureReader {
     }
     if (pugi::xml_attribute dyn = s.attribute("dynamics")) {
       if (const std::optional<double> v = parseNumber(dyn.value()); v && *v >= 0) {
-        st.velocity = std::clamp(static_cast<int>(std::lround(*v * 0.9)), 1, 127);
+        st.velocity = velocityOfDynamics(*v);
       }
     }
     if (pugi::xml_attribute dp = s.attribute("damper-pedal")) {
@@ -375,7 +384,7 @@ class MeasureReader {
     }
   }
 
-  void readBarline(const pugi::xml_node& b, Measure& m) {
+  void readBarline(const pugi::xml_node& b, BarForm& m) {
     if (pugi::xml_node r = b.child("repeat")) {
       const std::string_view dir = r.attribute("direction").value();
       if (dir == "forward") m.forwardRepeat = true;
@@ -407,14 +416,13 @@ class MeasureReader {
   const Lines& lines_;
   const std::string& name_;
   std::vector<std::string>& warnings_;
-  double chordShorten_ = 1.0;  // the staccato of the chord being read
 };
 
 // --- repeats ----------------------------------------------------------------------------------------
 // The order the measures are played in: back to the last forward repeat (or the start, or the
 // measure after the last repeat played out) at each backward repeat, the endings whose numbers hold
 // the current pass, and the others skipped.
-std::vector<std::size_t> playOrder(const std::vector<Measure>& ms, std::vector<std::string>& warnings,
+std::vector<std::size_t> playOrder(const std::vector<BarForm>& ms, std::vector<std::string>& warnings,
                                    const std::string& name) {
   std::vector<std::size_t> order;
   std::vector<int> jumps(ms.size(), 0);
@@ -428,7 +436,7 @@ std::vector<std::size_t> playOrder(const std::vector<Measure>& ms, std::vector<s
                          " measures; the rest is not played");
       break;
     }
-    const Measure& m = ms[i];
+    const BarForm& m = ms[i];
     if (m.forwardRepeat && !cameBack) {
       sectionStart = i;
       pass = 1;
@@ -464,10 +472,10 @@ std::vector<std::size_t> playOrder(const std::vector<Measure>& ms, std::vector<s
 // --- the tempo map -----------------------------------------------------------------------------------
 class QuarterClock {
  public:
-  explicit QuarterClock(std::vector<std::pair<double, double>> tempos) : t_(std::move(tempos)) {
-    std::stable_sort(t_.begin(), t_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  explicit QuarterClock(std::vector<std::pair<double, double>> tempos) {
+    std::stable_sort(tempos.begin(), tempos.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     double q = 0.0, sec = 0.0, bpm = 120.0;
-    for (const auto& [atQ, newBpm] : t_) {
+    for (const auto& [atQ, newBpm] : tempos) {
       sec += (std::max(atQ, q) - q) * 60.0 / bpm;
       q = std::max(atQ, q);
       bpm = newBpm;
@@ -490,13 +498,11 @@ class QuarterClock {
   struct Mark {
     double q, sec, bpm;
   };
-  std::vector<std::pair<double, double>> t_;
   std::vector<Mark> marks_;
 };
 
 // --- the piece ---------------------------------------------------------------------------------------
 struct PartIn {
-  std::string id;
   std::string name;
   std::vector<pugi::xml_node> contents;  // the measures' contents, in document order
 };
@@ -518,14 +524,14 @@ Piece readDocument(const pugi::xml_document& doc, const Lines& lines, const std:
   std::map<std::string, std::size_t> byId;
   for (pugi::xml_node sp : root.child("part-list").children("score-part")) {
     byId[sp.attribute("id").value()] = parts.size();
-    parts.push_back({sp.attribute("id").value(), std::string(trim(sp.child_value("part-name"))), {}});
+    parts.push_back({std::string(trim(sp.child_value("part-name"))), {}});
   }
   const auto partFor = [&](const pugi::xml_node& p) -> PartIn& {
     const std::string id = p.attribute("id").value();
     auto it = byId.find(id);
     if (it == byId.end()) {  // a part the part list does not name: read it all the same
       it = byId.emplace(id, parts.size()).first;
-      parts.push_back({id, "", {}});
+      parts.push_back({"", {}});
     }
     return parts[it->second];
   };
@@ -563,8 +569,8 @@ Piece readDocument(const pugi::xml_document& doc, const Lines& lines, const std:
     for (std::size_t i = 0; i < pm.size(); ++i) lengthQ[i] = std::max(lengthQ[i], pm[i].lengthQ);
   }
   // The repeats and time signatures of the first part stand for the score.
-  std::vector<Measure> layout = measures[0];
-  layout.resize(count);
+  std::vector<BarForm> layout(count);
+  for (std::size_t i = 0; i < measures[0].size(); ++i) layout[i] = measures[0][i].form;
   std::vector<std::pair<int, int>> sigAt(count, {4, 4});
   for (std::size_t i = 0; i < count; ++i) {
     sigAt[i] = layout[i].timeSig ? *layout[i].timeSig : (i > 0 ? sigAt[i - 1] : std::make_pair(4, 4));
@@ -576,11 +582,14 @@ Piece readDocument(const pugi::xml_document& doc, const Lines& lines, const std:
     throw XmlProblem{lines.of(root), "the score played out is longer than a million quarters"};
   }
 
+  // Tempo changes and pedal events of every part, in quarters from the start as played.
   std::vector<std::pair<double, double>> tempos;
+  std::vector<std::pair<double, int>> pedalsQ;
   for (const auto& pm : measures) {
     for (std::size_t k = 0; k < order.size(); ++k) {
       if (order[k] >= pm.size()) continue;
       for (const auto& [q, bpm] : pm[order[k]].tempos) tempos.emplace_back(visitStartQ[k] + q, bpm);
+      for (const auto& [q, v] : pm[order[k]].pedals) pedalsQ.emplace_back(std::max(0.0, visitStartQ[k] + q), v);
     }
   }
   const QuarterClock clock(std::move(tempos));
@@ -650,14 +659,7 @@ Piece readDocument(const pugi::xml_document& doc, const Lines& lines, const std:
   }
   piece.notes = std::move(merged);
 
-  for (const auto& pm : measures) {
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      if (order[k] >= pm.size()) continue;
-      for (const auto& [q, v] : pm[order[k]].pedals) {
-        piece.pedals.push_back({clock.seconds(std::max(0.0, visitStartQ[k] + q)), 64, v, 0, -1});
-      }
-    }
-  }
+  for (const auto& [q, v] : pedalsQ) piece.pedals.push_back({clock.seconds(q), 64, v, 0, -1});
   std::stable_sort(piece.pedals.begin(), piece.pedals.end(),
                    [](const PedalEvent& a, const PedalEvent& b) { return a.timeSec < b.timeSec; });
 
