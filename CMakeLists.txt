@@ -76,12 +76,13 @@ kenban_embed(kenban_fingering ${CMAKE_SOURCE_DIR}/config/costs/speed.toml embedd
 add_library(kenban_core INTERFACE)
 target_link_libraries(kenban_core INTERFACE kenban_session kenban_follow kenban_motion kenban_fingering kenban_music kenban_keyboard kenban_hand kenban_config)
 
-# kenban_midi: Standard MIDI Files, MusicXML (pugixml), live input (RtMidi: ALSA and JACK), USB
+# kenban_midi: Standard MIDI Files, MusicXML (pugixml; .mxl archives with libzip), live input (RtMidi: ALSA and JACK), USB
 # device names and hot-plug (libusb), replay of a file as a live source, the event ring, take recording.
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(pugixml REQUIRED)
 pkg_check_modules(RTMIDI REQUIRED IMPORTED_TARGET rtmidi)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(LIBUSB QUIET IMPORTED_TARGET libusb-1.0)
 option(KENBAN_WITH_USB "Build libusb device naming and hot-plug" ${LIBUSB_FOUND})
 if(KENBAN_WITH_USB AND NOT LIBUSB_FOUND)
@@ -90,7 +91,7 @@ endif()
 file(GLOB KENBAN_MIDI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/midi_io/*.cpp)
 add_library(kenban_midi STATIC ${KENBAN_MIDI_SRC})
 target_include_directories(kenban_midi PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(kenban_midi PUBLIC kenban_music PRIVATE PkgConfig::RTMIDI Threads::Threads pugixml::pugixml)
+target_link_libraries(kenban_midi PUBLIC kenban_music PRIVATE PkgConfig::RTMIDI Threads::Threads pugixml::pugixml PkgConfig::LIBZIP)
 if(KENBAN_WITH_USB)
   target_link_libraries(kenban_midi PRIVATE PkgConfig::LIBUSB)
   target_compile_definitions(kenban_midi PRIVATE KENBAN_HAVE_LIBUSB=1)

@@ -13,6 +13,7 @@
 
 #include <pugixml.hpp>
 
+#include "midi_io/mxl_archive.h"
 #include "music/pitch.h"
 
 namespace kenban::midi {
@@ -697,17 +698,22 @@ Result<Piece> readMusicXml(std::string_view text, const MusicXmlOptions& options
   }
 }
 
+Result<Piece> readMusicXmlBytes(std::string_view bytes, const MusicXmlOptions& options) {
+  if (!looksLikeZip(bytes)) return readMusicXml(bytes, options);
+  Result<MxlScore> score = readMxlArchive(bytes, options.name);
+  if (!score) return score.error();
+  MusicXmlOptions inner = options;
+  inner.name = options.name + "/" + score->path;
+  return readMusicXml(score->text, inner);
+}
+
 Result<Piece> readMusicXmlFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return LoadError{path.string(), std::nullopt, std::nullopt, "cannot be opened"};
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.size() >= 4 && text.compare(0, 4, "PK\x03\x04") == 0) {
-    return LoadError{path.string(), std::nullopt, std::nullopt,
-                     "is a compressed MusicXML (.mxl) archive; unzip it and open the .musicxml inside"};
-  }
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   MusicXmlOptions opt;
   opt.name = path.string();
-  return readMusicXml(text, opt);
+  return readMusicXmlBytes(bytes, opt);
 }
 
 }  // namespace kenban::midi

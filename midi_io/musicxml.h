@@ -1,4 +1,4 @@
-// MusicXML reading (partwise and timewise, uncompressed) into a Piece, on pugixml.
+// MusicXML reading (partwise and timewise, plain or compressed .mxl) into a Piece, on pugixml.
 // Sections: options, reading.
 //
 // What is read, and how it sounds:
@@ -39,8 +39,10 @@ struct MusicXmlOptions {
 // without a pitch it can name, a duration before <divisions>) is an error naming its line; what can
 // be read past (a tie that ends nothing, a fingering outside 1..5) becomes a warning in the Piece.
 Result<Piece> readMusicXml(std::string_view text, const MusicXmlOptions& options = {});
-// Reads a file from disk and parses it; errors name the path. Compressed .mxl files are refused with
-// a message that says so.
+// The bytes of a file: a MusicXML document, or a compressed .mxl archive (a zip, told by its first
+// bytes, not its name) whose main score is read; errors in it name "NAME/PATH-IN-ARCHIVE".
+Result<Piece> readMusicXmlBytes(std::string_view bytes, const MusicXmlOptions& options = {});
+// Reads a file from disk as readMusicXmlBytes does; errors name the path.
 Result<Piece> readMusicXmlFile(const std::filesystem::path& path);
 
 }  // namespace kenban::midi

@@ -2,7 +2,7 @@
 # Fuzzes a file reader with libFuzzer (clang, ASan + UBSan) for SECONDS (default 60): smf, the
 # Standard MIDI File reader, or musicxml, the MusicXML reader.
 # Builds tests/fuzz's fuzz_READER in build-fuzz/, seeds a temporary work corpus from the shared
-# corpus (smf/ for smf; the .xml and .musicxml scores for musicxml; never the repository), and exits
+# corpus (smf/ for smf; the .xml, .musicxml and .mxl scores for musicxml; never the repository), and exits
 # non-zero on any crash, leak, hang or memory blow-up. Crash inputs are kept in
 # build-fuzz/fuzz-artifacts/. Prints exec/s and coverage (cov, ft) at the end.
 # Usage: tools/fuzz.sh smf|musicxml [SECONDS]     Environment: KENBAN_CORPUS (default ../shared/corpus)
@@ -36,7 +36,7 @@ seeds=0
 if [ "$reader" = smf ]; then
   seedDirs=("$corpus/smf"); pattern=(-type f); maxLen=8192
 else
-  seedDirs=("$corpus/scores" "$corpus/performances"); pattern=(-type f '(' -name '*.xml' -o -name '*.musicxml' ')')
+  seedDirs=("$corpus/scores" "$corpus/performances"); pattern=(-type f '(' -name '*.xml' -o -name '*.musicxml' -o -name '*.mxl' ')')
   maxLen=1048576
 fi
 for dir in "${seedDirs[@]}"; do

@@ -7,7 +7,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build g++ pkg-config
-  libglm-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
+  libglm-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libpugixml-dev libzip-dev
   libgtest-dev libgmock-dev
   librtmidi-dev libusb-1.0-0-dev
   libglfw3-dev libimgui-dev libstb-dev libgl-dev libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0

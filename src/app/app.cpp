@@ -380,7 +380,7 @@ int runEvalCorpus(const EvalArgs& a) {
 void addPlanOptions(CLI::App* sub, PlanArgs& a) {
   sub->add_option("input", a.input,
                   "Piece to plan: a Standard MIDI File (.mid .midi .kar .rmi), a MusicXML score "
-                  "(.musicxml .xml) or a PIG fingering file (.txt); without it, the built-in default "
+                  "(.musicxml .xml .mxl) or a PIG fingering file (.txt); without it, the built-in default "
                   "piece (Bach, BWV 846)");
   sub->add_option("--hand", a.hand,
                   "Hand model: a preset (adult-large, adult-medium, adult-small, child-8) or a "

@@ -81,7 +81,7 @@ LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool str
       out.kind = "midi";
     } else {
       throw InputError(path->string() + ": unknown file type '" + ext +
-                       "' (expected .mid, .midi, .kar, .rmi, .musicxml, .xml, or a PIG .txt)");
+                       "' (expected .mid, .midi, .kar, .rmi, .musicxml, .xml, .mxl, or a PIG .txt)");
     }
   }
   HandSplitReport rep = assignHands(out.piece);

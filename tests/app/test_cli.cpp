@@ -95,7 +95,7 @@ TEST(Cli, BadInputGetsStatus2AndAMessageNamingThePlace) {
       {"plan " + notMidi.string(), notMidi.string()},
       {"plan " + badPig.string(), badPig.string() + ":3"},
       {"plan " + badXml.string(), badXml.string() + ":4: a <duration> before any <divisions>"},
-      {"plan " + zipped.string(), "compressed MusicXML"},
+      {"plan " + zipped.string(), zipped.string() + ": is not a readable .mxl archive"},
       {"plan " + (dir / "x.doc").string(), "unknown file type"},
       {"plan " + (dir / "missing.mid").string(), "no such file"},
       {"plan " + dir.string(), "folder"},

@@ -20,9 +20,10 @@ kenban_warnings(fuzz_smf)
 find_package(pugixml REQUIRED)
 file(GLOB _fuzz_musicxml_src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/music/*.cpp)
 add_executable(fuzz_musicxml ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_musicxml.cpp ${CMAKE_SOURCE_DIR}/midi_io/musicxml.cpp
+                             ${CMAKE_SOURCE_DIR}/midi_io/mxl_archive.cpp
                              ${_fuzz_musicxml_src})
 target_include_directories(fuzz_musicxml PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_compile_options(fuzz_musicxml PRIVATE ${KENBAN_FUZZ_FLAGS} -g)
 target_link_options(fuzz_musicxml PRIVATE ${KENBAN_FUZZ_FLAGS})
-target_link_libraries(fuzz_musicxml PRIVATE pugixml::pugixml)
+target_link_libraries(fuzz_musicxml PRIVATE pugixml::pugixml PkgConfig::LIBZIP)
 kenban_warnings(fuzz_musicxml)

@@ -1,4 +1,4 @@
-// libFuzzer target for the MusicXML reader: any bytes; what reads must be a sound Piece (notes in
+// libFuzzer target for the MusicXML reader, plain or .mxl (zip) archives: any bytes; what reads must be a sound Piece (notes in
 // onset order, offsets not before onsets, pitches MIDI, fingers 0..5, finite times).
 #include <cmath>
 #include <cstddef>
@@ -19,7 +19,7 @@ void require(bool condition) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  kenban::Result<kenban::Piece> r = kenban::midi::readMusicXml(text);
+  kenban::Result<kenban::Piece> r = kenban::midi::readMusicXmlBytes(text);
   if (!r.ok()) {
     require(!r.error().message.empty());
     return 0;
