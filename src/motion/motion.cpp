@@ -15,8 +15,11 @@
 //   zero slope at every keyframe, so every joint is C1 in time.
 // - A finger whose pad the moving hand carries off its own key (while held, let go, or on its
 //   way) lifts clear of the keys as a following finger does, smoothly by how far off it is.
+// - A thumb that a finger crosses over lets go before that finger comes down beside it (as with
+//   legato into a neighbour) and goes back under it low along the white keys' front.
 // - Last, clearFreeFingers moves each finger that is not holding a key down by the least amount
-//   that clears it of other keys and fingers; those corrections are eased in time (C1).
+//   that clears it of other keys and fingers (a thumb under a finger with room above it, as the
+//   check allows, is left there); those corrections are eased in time (C1).
 #include "motion/motion.h"
 
 #include <algorithm>
@@ -280,6 +283,22 @@ bool closerThan(const FingerGeometry& a, const FingerBounds& ba, const FingerGeo
   return capsuleGap(a, ba, b, bb, gapMm, gapMm) < gapMm;
 }
 
+// Whether the thumb comes closer than gapMm to finger b only from below it: at every such pair of
+// capsules the thumb's nearest point lies below the finger's by at least the larger radius and
+// marginMm (the check's rule for a thumb passing under, with a margin), and at one pair at least.
+bool thumbOnlyUnder(const FingerGeometry& thumb, const FingerGeometry& b, double gapMm, double marginMm) {
+  bool any = false;
+  for (int sa = 0; sa < 3; ++sa) {
+    for (int sb = 0; sb < 3; ++sb) {
+      const SegmentClosest c = segmentClosest(thumb.jointMm[sa], thumb.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
+      if (c.distance >= thumb.radiusMm[sa] + b.radiusMm[sb] + gapMm) continue;
+      if (c.onQ.z - c.onP.z < std::max(thumb.radiusMm[sa], b.radiusMm[sb]) + marginMm) return false;
+      any = true;
+    }
+  }
+  return any;
+}
+
 // Whether finger f, posed as in p, leaves its neighbours room: each neighbour, turned half way
 // from its reference spread to its limit away from it, clears it (capsule to capsule). A finger cannot turn
 // sideways further than the fingers beside it make way.
@@ -456,7 +475,7 @@ template <class Own>
 void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, HandPose& p,
                       const std::array<bool, kFingers>& pinned, const std::array<float, kFingers>& freedom,
                       const Own& own, const HandGeometry* known = nullptr) {
-  constexpr double kGapMm = 0.3, kAboveMm = 0.3;
+  constexpr double kGapMm = 0.3, kAboveMm = 0.3, kUnderMarginMm = 0.5;
   const double highest = kb.config().blackHeightMm + kAboveMm;
   // Whether finger f's pad is below the top of a key it is not playing.
   auto lowOnOther = [&](const HandGeometry& g, int f) {
@@ -471,7 +490,10 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
     if (lowOnOther(g, f)) return kFingers;
     const HandBounds b = boundsOf(g);
     for (int o = 0; o < kFingers; ++o) {
-      if (o != f && closerThan(g.fingers[f], b[f], g.fingers[o], b[o], kGapMm)) return o;
+      if (o == f || !closerThan(g.fingers[f], b[f], g.fingers[o], b[o], kGapMm)) continue;
+      // A thumb passing under a finger with room between them is no trouble of either.
+      if ((f == 0 || o == 0) && thumbOnlyUnder(g.fingers[f == 0 ? f : o], g.fingers[f == 0 ? o : f], kGapMm, kUnderMarginMm)) continue;
+      return o;
     }
     return -1;
   };
@@ -489,7 +511,9 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
     for (int a = 0; a < kFingers; ++a) {
       for (int b = a + 1; b < kFingers; ++b) {
         if (holding[a] && holding[b]) continue;
-        if (closerThan(g.fingers[a], bd[a], g.fingers[b], bd[b], kGapMm)) return false;
+        if (!closerThan(g.fingers[a], bd[a], g.fingers[b], bd[b], kGapMm)) continue;
+        if (a == 0 && thumbOnlyUnder(g.fingers[0], g.fingers[b], kGapMm, kUnderMarginMm)) continue;
+        return false;
       }
     }
     return true;
@@ -1070,9 +1094,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (nextOn < std::numeric_limits<double>::infinity()) off = std::min(off, std::max(on + minPress, nextOn - cfg.repeatLiftSec));
       // Legato into a neighbouring finger: where the two fingers, this one still down and the
       // neighbour pressing its key, would touch, this one lets go before the neighbour comes
-      // down (legatoLiftSec before its onset), as a pianist lifts a finger out of the way.
-      for (int g : {f - 1, f + 1}) {
-        if (g < 0 || g >= kFingers) continue;
+      // down (legatoLiftSec before its onset), as a pianist lifts a finger out of the way. For
+      // the thumb, any finger is a neighbour: one crossing over it comes down beside it.
+      for (int g = 0; g < kFingers; ++g) {
+        if (g == f || (f != 0 && std::abs(g - f) != 1)) continue;
         const std::vector<int>& other = byFinger[g];
         auto it = std::upper_bound(other.begin(), other.end(), on,
                                    [&](double x, int j) { return x < piece.notes[j].onsetSec; });
@@ -1120,6 +1145,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       if (!reachedOn) off = std::max(on + minPress, std::min(off, on + 2 * minPress));
+      bool letGoEarly = false;  // the hand moved on and took the key from the finger
       std::vector<std::pair<double, glm::dvec3>> holdAt;  // (from time, target), in time order
       holdAt.push_back({on, pressed});
       // The held posture is solved again every holdStepSec, and sooner where the wrist has moved
@@ -1188,6 +1214,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           const double letGoAt = std::max(on + minPress, lo);
           if (letGoAt < off) {
             off = letGoAt;
+            letGoEarly = true;
             ++out.heldReleasedEarly;
           }
           break;
@@ -1247,7 +1274,40 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (pressedUntil > s.keys.back().t + 1e-9) push(solve(pressedUntil, lastHeld, err), false);
       const glm::dvec3 letGo(lastHeld.x, lastHeld.y, key.topZMm + 0.3);
       if (upAt > s.keys.back().t + 1e-9 && upAt < lift - 1e-9) push(solve(upAt, letGo, err), false);
-      if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, over(lastHeld), err), false);
+      // A thumb that another finger has crossed over (that finger's key lies on the thumb's side
+      // of the thumb's key, and is down as the thumb lets go its own, held to within
+      // passUnderLetGoSec of its end) goes back under it: it rises only to just above the key
+      // tops, slides along the white keys' front toward its place, under the crossing finger's
+      // middle joint, and only then comes up into its following posture. Lifted over its key as
+      // usual, it would swing back through the crossing finger. (A thumb the hand took off its
+      // key well before the end is already up, and does not dive back down.)
+      std::optional<glm::dvec3> passUnder;
+      if (f == 0 && !chainNext && reachedOn && !(letGoEarly && n.offsetSec - off > cfg.passUnderLetGoSec)) {
+        const double toThumb = side == Hand::Right ? -1.0 : 1.0;
+        for (int g = 1; g < kFingers; ++g) {
+          for (int j : byFinger[g]) {
+            const Note& nj = piece.notes[j];
+            if (nj.onsetSec > lift) break;
+            if (nj.offsetSec < off) continue;
+            const glm::dvec3 at = pressedTarget(j);
+            if ((at.x - lastHeld.x) * toThumb < cfg.passUnderMinMm) continue;
+            if (!passUnder || (at.x - passUnder->x) * toThumb > 0.0) passUnder = at;
+          }
+        }
+        if (passUnder) {
+          const double glideZ = cfg.clearanceMm + 1.5;  // above the white tops (z = 0)
+          const double glideY = std::min({lastHeld.y, passUnder->y - cfg.passUnderBehindMm, kb.config().blackFrontMm - 15.0});
+          passUnder = glm::dvec3(passUnder->x + toThumb * cfg.passUnderPastMm, glideY, glideZ);
+        }
+      }
+      if (passUnder) {
+        const glm::dvec3 low(lastHeld.x, passUnder->y, passUnder->z);
+        if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, low, err), false);
+        const double glideAt = lift + 0.5 * (end - lift);
+        if (glideAt > s.keys.back().t + 1e-9 && glideAt < end - 1e-9) push(solve(glideAt, *passUnder, err), false);
+      } else if (lift > off + 1e-9 && lift < end - 1e-9) {
+        push(solve(lift, over(lastHeld), err), false);
+      }
       // A key the finger does not reach is not held down: the finger comes as near as it can, and
       // keeps clear of the other keys on its way (the check reports the note).
       bool pressesOwn = reachedOn;

@@ -44,6 +44,14 @@ struct MotionConfig {
   // this long before that onset.
   double legatoLiftSec = 0.012;
   double legatoGapMm = 2.0;  // ... where they would come closer than this
+  // A thumb let go after a finger crossed over it (that finger's key at least passUnderMinMm
+  // further toward the thumb's side) slides back under it, passUnderBehindMm in front of its
+  // pad, to passUnderPastMm beyond it; not where the hand took the thumb off its key more than
+  // passUnderLetGoSec before the note's end.
+  double passUnderMinMm = 5.0;
+  double passUnderLetGoSec = 0.03;
+  double passUnderBehindMm = 30.0;
+  double passUnderPastMm = 12.0;
   // Fingers that are not playing keep their pads at least this far above the black-key tops.
   double clearanceMm = 2.0;
   // A finger in a stroke whose pad strays off its own key (the hand moving on under a held or

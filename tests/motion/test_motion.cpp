@@ -629,6 +629,61 @@ TEST(Motion, LegatoEndingJustBeforeTheNeighbourPressesLetsGoInTime) {
   legatoLine({83, 81, 80, 81, 80, 81}, {5, 3, 2, 3, 2, 3}, Hand::Right, 0.125);
 }
 
+// A finger crossing over the thumb onto the key beside it (two runs of the Mozart sonata K. 545,
+// 3 over 1, as the plan fingers them): the thumb lets go as the finger comes down and slides
+// back under the hand low along the keys, instead of rising into the finger over it; before,
+// it touched the crossing finger as that finger pressed.
+TEST(Motion, AThumbAFingerCrossesOverGoesBackUnderIt) {
+  struct N {
+    int pitch, finger;
+    double on, off;
+  };
+  struct Run {
+    Hand hand;
+    std::vector<N> notes;
+    std::size_t thumb, crossing;  // the thumb's note and the crossing finger's
+  };
+  const Run runs[] = {
+      {Hand::Right,
+       {{76, 1, 0.6875, 0.8125}, {83, 5, 0.8125, 0.9375}, {81, 3, 0.9375, 1.0625}, {80, 2, 1.0625, 1.1875},
+        {77, 1, 1.1875, 1.3125}, {76, 3, 1.3125, 1.4375}, {74, 2, 1.4375, 1.5625}, {72, 1, 1.5625, 2.0625}},
+       4, 5},
+      {Hand::Left,
+       {{53, 5, 0.5625, 0.8125}, {55, 4, 0.8125, 0.9375}, {57, 3, 0.9375, 1.0625}, {58, 2, 1.0625, 1.1875},
+        {60, 1, 1.1875, 1.3125}, {62, 3, 1.3125, 1.4375}, {64, 2, 1.4375, 1.5625}, {65, 1, 1.5625, 1.6875},
+        {64, 2, 1.6875, 1.8125}},
+       4, 5}};
+  for (const Run& run : runs) {
+    Piece p;
+    std::vector<int> fingers;
+    for (const N& n : run.notes) {
+      p.notes.push_back(note(n.pitch, run.hand, n.on, n.off));
+      fingers.push_back(n.finger);
+    }
+    const auto [m, r] = planFingered(p, fingers);
+    EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+    EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+    EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+    // After its release, until it is past the crossing finger's key, the thumb's pad stays
+    // within a few millimetres of the white tops.
+    const HandModel& hand = defaultHandModel();
+    const HandMotion& hm = run.hand == Hand::Right ? m.right : m.left;
+    const double off = p.notes[run.thumb].offsetSec, crossX = m.strikes[run.crossing].targetMm.x;
+    const double toThumb = run.hand == Hand::Right ? -1.0 : 1.0;
+    double highest = -1e9;
+    int frames = 0;
+    for (std::size_t f = 0; f < m.frameTimes.size(); ++f) {
+      if (m.frameTimes[f] < off + 0.01) continue;
+      const glm::dvec3 pad = forwardKinematics(hand, run.hand, HandPose::fromParams(hm.frames[f])).fingers[0].padMm;
+      if ((pad.x - crossX) * toThumb > 10.0) break;  // past it
+      highest = std::max(highest, pad.z);
+      ++frames;
+    }
+    EXPECT_GT(frames, 2) << handName(run.hand);  // it does not jump past
+    EXPECT_LT(highest, 8.0) << handName(run.hand);
+  }
+}
+
 // A chord wider than the hand: the note it cannot reach is reported, and the finger that
 // does not reach it presses no other key on its way.
 TEST(Motion, AKeyOutOfReachIsReportedAndNoOtherKeyPressed) {
