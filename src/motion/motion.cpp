@@ -15,6 +15,9 @@
 //   zero slope at every keyframe, so every joint is C1 in time.
 // - A finger whose pad the moving hand carries off its own key (while held, let go, or on its
 //   way) lifts clear of the keys as a following finger does, smoothly by how far off it is.
+// - Keys are struck at their centres (trajectory.h, strikePoints), except that neighbouring
+//   fingers (not the thumb) holding close keys together strike apart on them, as far apart as
+//   their knuckles where the keys allow, so that the fingers stay parallel instead of touching.
 // - A thumb that a finger crosses over lets go before that finger comes down beside it (as with
 //   legato into a neighbour) and goes back under it low along the white keys' front.
 // - Last, clearFreeFingers moves each finger that is not holding a key down by the least amount
@@ -705,7 +708,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   depth.longerHoldSec = cfg.keepLonger ? cfg.keepLongerMinSec : -1.0;
   std::vector<IntervalConstraint> depthRanges = depthConstraints(piece, fing, side, kb, depth, padForward);
   w.y = ContainedSpline(earlyRelease(depthRanges, cfg), settle);
-  std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward);
+  // Neighbouring pads held together keep at least as far apart as their knuckles (not the thumb).
+  std::array<double, kFingers> fingerGap{};
+  for (int f = 1; f + 1 < kFingers; ++f) fingerGap[f] = std::abs(hand.knuckleLateralMm[f] - hand.knuckleLateralMm[f + 1]);
+  std::vector<StrikePoint> sp = strikePoints(piece, fing, side, kb, w.y, padForward, fingerGap);
   // While a chord is held its pads stay where they struck, so the wrist keeps near where it
   // stood then (within holdSlackMm of each pad's reach), not anywhere the keys' depth allows: a
   // finger stretched to a black key's front loses it if the wrist drifts back a few millimetres.
@@ -737,7 +743,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     }
     depthRanges = std::move(tight);
     w.y = ContainedSpline(earlyRelease(depthRanges, cfg), settle);
-    sp = strikePoints(piece, fing, side, kb, w.y, padForward);
+    sp = strikePoints(piece, fing, side, kb, w.y, padForward, fingerGap);
   }
   std::vector<double> strikeX(piece.notes.size(), 0.0);
   for (int i : notes) strikeX[i] = sp[i].xMm;
@@ -870,7 +876,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (c.note < 0 || !moved[c.note]) ys.push_back(c);
       }
       w.y = ContainedSpline(earlyRelease(std::move(ys), cfg), settle);
-      const std::vector<StrikePoint> sp2 = strikePoints(piece, fing, side, kb, w.y, padForward);
+      const std::vector<StrikePoint> sp2 = strikePoints(piece, fing, side, kb, w.y, padForward, fingerGap);
       for (int i : notes) {
         if (chordOf[i] < 0 || !replaced[chordOf[i]]) sp[i] = sp2[i];
         strikeX[i] = sp[i].xMm;

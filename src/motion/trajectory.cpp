@@ -540,7 +540,8 @@ std::vector<IntervalConstraint> depthConstraints(const Piece& piece, std::span<c
 // --- strike points -----------------------------------------------------------------------------
 std::vector<StrikePoint> strikePoints(const Piece& piece, std::span<const int> fingers, Hand side,
                                       const Keyboard& keyboard, const ContainedSpline& wristY,
-                                      std::span<const double> padForwardMm) {
+                                      std::span<const double> padForwardMm,
+                                      std::span<const double> fingerGapMm) {
   assert(fingers.size() == piece.notes.size() && "one finger per note of the piece");
   assert(padForwardMm.size() == static_cast<std::size_t>(kFingers) && "one pad offset per finger");
   std::vector<StrikePoint> out(piece.notes.size());
@@ -556,6 +557,47 @@ std::vector<StrikePoint> strikePoints(const Piece& piece, std::span<const int> f
     }
     const bool narrow = !k.black && y > k.wideDepthBackMm;
     out[i] = {narrow ? 0.5 * (k.narrowLeftMm + k.narrowRightMm) : k.lateralMm, y};
+  }
+  if (fingerGapMm.size() != static_cast<std::size_t>(kFingers)) return out;
+  // Neighbouring fingers held together: apart on their keys. Higher fingers lie toward higher
+  // notes in the right hand, lower in the left.
+  const double dir = side == Hand::Right ? 1.0 : -1.0;
+  std::vector<int> mine;
+  for (std::size_t i = 0; i < piece.notes.size(); ++i) {
+    if (piece.notes[i].hand == side && fingers[i] >= 1 && fingers[i] <= kFingers && keyboard.contains(piece.notes[i].pitch)) {
+      mine.push_back(static_cast<int>(i));
+    }
+  }
+  std::sort(mine.begin(), mine.end(), [&](int a, int b) { return piece.notes[a].onsetSec < piece.notes[b].onsetSec; });
+  auto range = [&](int i) {
+    const KeyGeometry& k = keyboard.key(piece.notes[i].pitch);
+    const LateralRange r = strikableWidthAt(k, out[i].yMm, keyboard.config().whiteKeyPitchMm);
+    const bool narrowWhite = !k.black && out[i].yMm > k.wideDepthBackMm;
+    const double e = narrowWhite ? 0.5 * kStrikeEdgeMm : kStrikeEdgeMm;  // (a white key's narrow part has its side clearance already)
+    return LateralRange{r.loMm + e, r.hiMm - e};
+  };
+  for (std::size_t a = 0; a < mine.size(); ++a) {
+    const int i = mine[a];
+    const Note& ni = piece.notes[i];
+    for (std::size_t b = a + 1; b < mine.size() && piece.notes[mine[b]].onsetSec < ni.offsetSec; ++b) {
+      const int j = mine[b];
+      if (std::abs(fingers[i] - fingers[j]) != 1 || std::min(fingers[i], fingers[j]) < 2) continue;
+      if (piece.notes[j].pitch == ni.pitch) continue;
+      const int lo = fingers[i] < fingers[j] ? i : j, hi = lo == i ? j : i;
+      const double gap = fingerGapMm[static_cast<std::size_t>(fingers[lo] - 1)];
+      const double need = gap - (out[hi].xMm - out[lo].xMm) * dir;
+      if (need <= 0.0 || (out[hi].xMm - out[lo].xMm) * dir <= 0.0) continue;  // apart, or crossed
+      const LateralRange rl = range(lo), rh = range(hi);
+      // Each moves half, and takes over what the other's key leaves it.
+      auto room = [&](int n, const LateralRange& r, double d) {
+        return std::max(0.0, d > 0.0 ? r.hiMm - out[n].xMm : out[n].xMm - r.loMm);
+      };
+      double mLo = std::min(0.5 * need, room(lo, rl, -dir));
+      double mHi = std::min(need - mLo, room(hi, rh, dir));
+      mLo = std::min(need - mHi, room(lo, rl, -dir));
+      out[lo].xMm -= dir * mLo;
+      out[hi].xMm += dir * mHi;
+    }
   }
   return out;
 }

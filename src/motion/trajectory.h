@@ -142,8 +142,14 @@ struct StrikePoint {
   double xMm = 0.0;
   double yMm = 0.0;
 };
+// With fingerGapMm (per finger 1..5, the least lateral distance between its pad and the next
+// finger's, 0 for none), two notes held together by neighbouring fingers (a semitone or a close
+// chord) move apart on their keys, each half of what is missing as far as its key allows: pads
+// as close as the knuckles are apart keep the fingers parallel, where closer pads would make the
+// two fingers lean into each other.
 std::vector<StrikePoint> strikePoints(const Piece& piece, std::span<const int> fingers, Hand side,
                                       const Keyboard& keyboard, const ContainedSpline& wristY,
-                                      std::span<const double> padForwardMm);
+                                      std::span<const double> padForwardMm,
+                                      std::span<const double> fingerGapMm = {});
 
 }  // namespace kenban

@@ -494,6 +494,32 @@ TEST(Motion, AHeldDyadKeepsItsKeysDown) {
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
+// A semitone struck together by neighbouring fingers (two bars of K. 545 with its ornaments
+// written out: C#6 + D6 and G#5 + A5, index and middle finger): the two pads strike apart on their
+// keys, so the fingers stay parallel instead of leaning into each other for the whole hold, as
+// they did before (3 and 16 frames touching).
+TEST(Motion, ASemitoneHeldByNeighboursKeepsTheFingersApart) {
+  struct N {
+    int pitch, finger;
+    double on, off;
+  };
+  const std::vector<std::vector<N>> runs = {
+      {{74, 1, 0.5625, 1.5625}, {73, 2, 1.5625, 1.6875}, {74, 3, 1.5625, 2.0625}, {73, 2, 2.0625, 2.1875}, {74, 3, 2.0625, 2.5625}},
+      {{80, 4, 0.5625, 0.6875}, {81, 5, 0.5625, 1.0625}, {80, 2, 1.0625, 1.1875}, {81, 3, 1.0625, 1.5625}, {79, 1, 1.5625, 1.8125}}};
+  for (const auto& run : runs) {
+    Piece p;
+    std::vector<int> fingers;
+    for (const N& n : run) {
+      p.notes.push_back(note(n.pitch, Hand::Right, n.on, n.off));
+      fingers.push_back(n.finger);
+    }
+    const auto [m, r] = planFingered(p, fingers);
+    EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+    EXPECT_EQ(r.collisions, 0) << run[0].pitch << (r.collisionExamples.empty() ? "" : ": " + r.collisionExamples[0]);
+    EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  }
+}
+
 // A chord held long before a note the hand cannot reach with it (the right hand's F6-Ab6 with
 // the index and middle finger, then Ab5 with the thumb, as at the end of Clair de lune): the hand
 // stays where it struck and keeps both keys down until shortly before it must move on, instead

@@ -627,6 +627,42 @@ TEST(DepthConstraints, StrikeAndHoldRangesFollowTheIdealDepthOnTheKey) {
   EXPECT_DOUBLE_EQ(sp[1].xMm, cis.lateralMm);
 }
 
+// Neighbouring fingers held together on close keys strike apart on their keys, as far apart as
+// the gap asked (or as their keys allow), each on its strikable part; the thumb, and fingers that
+// are not neighbours or not held together, strike the keys' centres.
+TEST(StrikePoints, NeighboursHeldTogetherStrikeApartOnTheirKeys) {
+  const Keyboard kb;
+  const std::array<double, kFingers> gap = {0.0, 20.0, 20.0, 15.0, 0.0};
+  for (Hand side : {Hand::Right, Hand::Left}) {
+    const double dir = side == Hand::Right ? 1.0 : -1.0;
+    // C#5 + D5 with 2 + 3 (right) or 3 + 2 (left), held; then E5 with 4 (2) after they end.
+    Piece p;
+    test::addNote(p, 73, 0.0, 1.0, side);
+    test::addNote(p, 74, 0.0, 1.0, side);
+    test::addNote(p, 76, 1.0, 1.5, side);
+    const std::vector<int> fingers = side == Hand::Right ? std::vector<int>{2, 3, 4} : std::vector<int>{3, 2, 4};
+    std::vector<IntervalConstraint> c = {{0.0, 1.5, -110.0, -110.0, -1}};
+    const ContainedSpline y(c);
+    const auto plain = strikePoints(p, fingers, side, kb, y, kPadForwardMm);
+    const auto apart = strikePoints(p, fingers, side, kb, y, kPadForwardMm, gap);
+    const int lo = side == Hand::Right ? 0 : 1, hi = 1 - lo;  // the lower finger's note
+    const double before = (plain[hi].xMm - plain[lo].xMm) * dir;
+    const double after = (apart[hi].xMm - apart[lo].xMm) * dir;
+    EXPECT_LT(before, 16.0) << handName(side);
+    EXPECT_GT(after, before + 3.0) << handName(side);
+    EXPECT_LE(after, 20.0 + 1e-9) << handName(side);
+    for (int i : {0, 1}) {
+      const KeyGeometry& k = kb.key(p.notes[i].pitch);
+      const LateralRange r = strikableWidthAt(k, apart[i].yMm, kb.config().whiteKeyPitchMm);
+      EXPECT_GE(apart[i].xMm, r.loMm + 1.0) << handName(side) << " note " << i;
+      EXPECT_LE(apart[i].xMm, r.hiMm - 1.0) << handName(side) << " note " << i;
+      EXPECT_DOUBLE_EQ(apart[i].yMm, plain[i].yMm);
+    }
+    // Not held with a neighbour: where it was.
+    EXPECT_DOUBLE_EQ(apart[2].xMm, plain[2].xMm);
+  }
+}
+
 TEST(DepthConstraints, AChordThatCannotStrikeNearItsIdealsStrikesAnywhereOnItsKeys) {
   const Keyboard kb;
   const DepthModel model;
