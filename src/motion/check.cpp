@@ -221,7 +221,7 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
               const SegmentClosest c = segmentClosest(fa.jointMm[sa], fa.jointMm[sa + 1], fb.jointMm[sb],
                                                       fb.jointMm[sb + 1]);
               if (c.distance >= fa.radiusMm[sa] + fb.radiusMm[sb]) continue;
-              if (a == 0 && c.onQ.z - c.onP.z >= std::max(fa.radiusMm[sa], fb.radiusMm[sb])) {
+              if (a == 0 && thumbPassesUnder(c, fa.radiusMm[sa], fb.radiusMm[sb])) {
                 under = true;
               } else {
                 hit = true;

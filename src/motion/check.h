@@ -2,11 +2,13 @@
 // (forward kinematics of each frame), independently of how the motion was made.
 #pragma once
 
+#include <algorithm>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "hand/hand_model.h"
+#include "hand/kinematics.h"
 #include "keyboard/keyboard.h"
 #include "motion/motion.h"
 #include "music/piece.h"
@@ -72,6 +74,14 @@ struct MotionCheckReport {
 MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers,
                               const Keyboard& keyboard, const HandModel& hand, const Motion& motion,
                               const MotionCheckConfig& config = {});
+
+// The rule for a thumb passing under a finger: where a capsule of the thumb (radius thumbRadiusMm)
+// and one of the finger come close, with c = segmentClosest(thumb segment, finger segment), the
+// thumb's nearest point lies below the finger's by at least the larger radius (and marginMm).
+inline bool thumbPassesUnder(const SegmentClosest& c, double thumbRadiusMm, double fingerRadiusMm,
+                             double marginMm = 0.0) {
+  return c.onQ.z - c.onP.z >= std::max(thumbRadiusMm, fingerRadiusMm) + marginMm;
+}
 
 // The key whose strikable surface lies under the point (x, y) in the keyboard frame, or -1.
 int keyUnder(const Keyboard& keyboard, double xMm, double yMm);

@@ -286,16 +286,16 @@ bool closerThan(const FingerGeometry& a, const FingerBounds& ba, const FingerGeo
   return capsuleGap(a, ba, b, bb, gapMm, gapMm) < gapMm;
 }
 
-// Whether the thumb comes closer than gapMm to finger b only from below it: at every such pair of
-// capsules the thumb's nearest point lies below the finger's by at least the larger radius and
-// marginMm (the check's rule for a thumb passing under, with a margin), and at one pair at least.
+// Whether the thumb comes closer than gapMm to finger b only from below it: every such pair of
+// capsules passes the check's thumb-under rule (thumbPassesUnder) with marginMm to spare, and
+// there is one such pair at least.
 bool thumbOnlyUnder(const FingerGeometry& thumb, const FingerGeometry& b, double gapMm, double marginMm) {
   bool any = false;
   for (int sa = 0; sa < 3; ++sa) {
     for (int sb = 0; sb < 3; ++sb) {
       const SegmentClosest c = segmentClosest(thumb.jointMm[sa], thumb.jointMm[sa + 1], b.jointMm[sb], b.jointMm[sb + 1]);
       if (c.distance >= thumb.radiusMm[sa] + b.radiusMm[sb] + gapMm) continue;
-      if (c.onQ.z - c.onP.z < std::max(thumb.radiusMm[sa], b.radiusMm[sb]) + marginMm) return false;
+      if (!thumbPassesUnder(c, thumb.radiusMm[sa], b.radiusMm[sb], marginMm)) return false;
       any = true;
     }
   }
@@ -1287,9 +1287,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // middle joint, and only then comes up into its following posture. Lifted over its key as
       // usual, it would swing back through the crossing finger. (A thumb the hand took off its
       // key well before the end is already up, and does not dive back down.)
-      std::optional<glm::dvec3> passUnder;
+      std::optional<glm::dvec3> passUnder;  // where the thumb glides to, past the crossing finger
       if (f == 0 && !chainNext && reachedOn && !(letGoEarly && n.offsetSec - off > cfg.passUnderLetGoSec)) {
         const double toThumb = side == Hand::Right ? -1.0 : 1.0;
+        std::optional<glm::dvec3> crossing;  // the crossing finger's strike point furthest toward the thumb
         for (int g = 1; g < kFingers; ++g) {
           for (int j : byFinger[g]) {
             const Note& nj = piece.notes[j];
@@ -1297,13 +1298,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             if (nj.offsetSec < off) continue;
             const glm::dvec3 at = pressedTarget(j);
             if ((at.x - lastHeld.x) * toThumb < cfg.passUnderMinMm) continue;
-            if (!passUnder || (at.x - passUnder->x) * toThumb > 0.0) passUnder = at;
+            if (!crossing || (at.x - crossing->x) * toThumb > 0.0) crossing = at;
           }
         }
-        if (passUnder) {
+        if (crossing) {
           const double glideZ = cfg.clearanceMm + 1.5;  // above the white tops (z = 0)
-          const double glideY = std::min({lastHeld.y, passUnder->y - cfg.passUnderBehindMm, kb.config().blackFrontMm - 15.0});
-          passUnder = glm::dvec3(passUnder->x + toThumb * cfg.passUnderPastMm, glideY, glideZ);
+          const double glideY = std::min({lastHeld.y, crossing->y - cfg.passUnderBehindMm, kb.config().blackFrontMm - 15.0});
+          passUnder = glm::dvec3(crossing->x + toThumb * cfg.passUnderPastMm, glideY, glideZ);
         }
       }
       if (passUnder) {

@@ -585,8 +585,9 @@ std::vector<StrikePoint> strikePoints(const Piece& piece, std::span<const int> f
       if (piece.notes[j].pitch == ni.pitch) continue;
       const int lo = fingers[i] < fingers[j] ? i : j, hi = lo == i ? j : i;
       const double gap = fingerGapMm[static_cast<std::size_t>(fingers[lo] - 1)];
-      const double need = gap - (out[hi].xMm - out[lo].xMm) * dir;
-      if (need <= 0.0 || (out[hi].xMm - out[lo].xMm) * dir <= 0.0) continue;  // apart, or crossed
+      const double sep = (out[hi].xMm - out[lo].xMm) * dir;
+      const double need = gap - sep;
+      if (need <= 0.0 || sep <= 0.0) continue;  // apart, or crossed
       const LateralRange rl = range(lo), rh = range(hi);
       // Each moves half, and takes over what the other's key leaves it.
       auto room = [&](int n, const LateralRange& r, double d) {
