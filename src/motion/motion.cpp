@@ -26,6 +26,7 @@
 #include "motion/motion.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -785,6 +786,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (int i : cn) chordOf[i] = static_cast<int>(ci);
       if (cn.size() < 2) continue;
       const double on = chords[ci].onsetSec;
+      const std::vector<int> whole = cn;
       auto [targets, zProbe, x0, offMin] = probeOf(cn, cn.size());
       HandPose p = poseAt(w, on, hand);
       double yaw = 0.0, forward = 0.0;
@@ -799,7 +801,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       };
       // A wide chord: the thumb strikes nearer the front of its key (a stretched thumb swings
       // back toward the player), then the other fingers too, a little and then more.
-      const std::vector<glm::dvec3> ideal = targets;
+      std::vector<glm::dvec3> ideal = targets;
       auto shiftTargets = [&](int variant) {
         for (std::size_t k = 0; k < cn.size(); ++k) {
           const KeyGeometry& key = kb.key(piece.notes[cn[k]].pitch);
@@ -820,21 +822,60 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // its black key's front, the wrist forward, the other fingers deeper on their keys).
       constexpr double kYaws[] = {0.0, 8.0, -8.0, 16.0, -16.0};
       constexpr int kTurned = 4 * 5, kForward = 2 * 5;
-      for (int attempt = 0; attempt < 4 * (kTurned + kForward) && !found; ++attempt) {
-        drop = 10.0 * (attempt / (kTurned + kForward));
-        const int a = attempt % (kTurned + kForward);
-        const bool fwd = a >= kTurned;
-        const int variant = fwd ? 1 : a % 4;
-        yaw = kYaws[fwd ? (a - kTurned) % 5 : a / 4];
-        forward = fwd ? 20.0 * (1 + (a - kTurned) / 5) : 0.0;
-        if (fwd) targets = ideal;
-        if (variant == 0) targets = ideal;
-        if (variant > 0) {
-          const std::vector<glm::dvec3> before = targets;
-          shiftTargets(variant);
-          if (targets == before) continue;  // nothing to move (no thumb, keys' fronts reached)
+      auto search = [&]() {
+        for (int attempt = 0; attempt < 4 * (kTurned + kForward) && !found; ++attempt) {
+          drop = 10.0 * (attempt / (kTurned + kForward));
+          const int a = attempt % (kTurned + kForward);
+          const bool fwd = a >= kTurned;
+          const int variant = fwd ? 1 : a % 4;
+          yaw = kYaws[fwd ? (a - kTurned) % 5 : a / 4];
+          forward = fwd ? 20.0 * (1 + (a - kTurned) / 5) : 0.0;
+          if (fwd) targets = ideal;
+          if (variant == 0) targets = ideal;
+          if (variant > 0) {
+            const std::vector<glm::dvec3> before = targets;
+            shiftTargets(variant);
+            if (targets == before) continue;  // nothing to move (no thumb, keys' fronts reached)
+          }
+          if (const auto x = firstReaching(x0, reaches)) xf = *x, found = true;
         }
-        if (const auto x = firstReaching(x0, reaches)) xf = *x, found = true;
+      };
+      search();
+      // A chord wider than the hand: it plays as many of the notes as it reaches together, the
+      // fewest left out, keeping the outer voice (the bass in the left hand, the top in the
+      // right), rather than stretching toward all of them and reaching none but one.
+      if (!found && whole.size() > 1 && whole.size() <= static_cast<std::size_t>(kFingers)) {
+        const int n = static_cast<int>(whole.size());
+        auto rank = [&](int k) { return side == Hand::Left ? n - 1 - k : k; };  // left out first: low rank
+        std::vector<std::pair<std::pair<int, int>, unsigned>> masks;  // ((notes left out, rank sum), mask)
+        for (unsigned m = 1; m + 1 < (1u << n); ++m) {
+          int sum = 0;
+          for (int k = 0; k < n; ++k) sum += (m >> k & 1u) ? rank(k) : 0;
+          masks.push_back({{std::popcount(m), sum}, m});
+        }
+        std::sort(masks.begin(), masks.end());
+        for (const auto& [key, m] : masks) {
+          cn.clear();
+          for (int k = 0; k < n; ++k) {
+            if (!(m >> k & 1u)) cn.push_back(whole[static_cast<std::size_t>(k)]);
+          }
+          Probe pr = probeOf(cn, cn.size());
+          targets = pr.targets;
+          zProbe = pr.zProbe;
+          x0 = pr.x0;
+          offMin = pr.offMin;
+          ideal = targets;
+          search();
+          if (!found) continue;
+          for (int k = 0; k < n; ++k) {
+            if (m >> k & 1u) {
+              out.notesOfConcern.push_back(describe(piece, whole[static_cast<std::size_t>(k)]) +
+                                           ": the chord is wider than the hand; it plays the other notes");
+            }
+          }
+          break;
+        }
+        if (!found) cn = whole;
       }
       if (found) {
         for (std::size_t k = 0; k < cn.size(); ++k) sp[cn[k]].yMm = targets[k].y;

@@ -722,6 +722,34 @@ TEST(Motion, AKeyOutOfReachIsReportedAndNoOtherKeyPressed) {
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
+// A chord wider than the hand (prelude.mid's left-hand tenths, F2-C3-A3 with 5-2-1, and its
+// mirror in the right hand, C4-A4-E5 with 1-2-5) plays the notes it reaches together, the fewest
+// left out, keeping the outer voice: in the left hand the bass (the thumb's top note is left
+// out), in the right hand the top. Stretching toward every note instead reaches only one of them.
+TEST(Motion, AChordWiderThanTheHandPlaysWhatItReachesKeepingTheOuterVoice) {
+  struct Case {
+    Hand hand;
+    std::vector<int> pitches, fingers;
+    const char* leftOut;
+  };
+  for (const Case& c : {Case{Hand::Left, {41, 48, 57}, {5, 2, 1}, "A3"}, Case{Hand::Right, {60, 69, 76}, {1, 2, 5}, "C4"}}) {
+    Piece p;
+    for (int pitch : c.pitches) p.notes.push_back(note(pitch, c.hand, 0.5, 1.5));
+    const auto [m, r] = planFingered(p, c.fingers);
+    const std::string hand = handName(c.hand);
+    EXPECT_EQ(r.notesAccurate, 2) << hand << ": " << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+    ASSERT_EQ(r.inaccurate.size(), 1u) << hand;
+    EXPECT_NE(r.inaccurate[0].find(std::string("(") + c.leftOut + " at"), std::string::npos) << hand << ": " << r.inaccurate[0];
+    bool named = false;
+    for (const std::string& s : m.notesOfConcern) {
+      named = named || (s.find(std::string("(") + c.leftOut + " at") != std::string::npos && s.find("wider than the hand") != std::string::npos);
+    }
+    EXPECT_TRUE(named) << hand << ": " << (m.notesOfConcern.empty() ? "" : m.notesOfConcern[0]) << " | " << r.inaccurate[0];
+    EXPECT_EQ(r.accidentalPresses, 0) << hand << ": " << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+    EXPECT_EQ(r.collisions, 0) << hand << ": " << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  }
+}
+
 // Before a leap the hand leaves the held note early enough to travel at a comfortable speed,
 // instead of flying across the keyboard in the last few milliseconds.
 TEST(Motion, TheHandSetsOffBeforeALeap) {
