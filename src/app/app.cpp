@@ -92,6 +92,7 @@ int runPlan(const PlanArgs& a) {
   const HandModel hand = loadHand(a.hand);
   const Keyboard keyboard = loadKeyboard(a.keyboard);
   const PlanOptions opt = loadPlanOptions(a.cost, a.costConfig);
+  const std::vector<int> shared = shareHands(lp, keyboard, hand);
 
   const auto t0 = Clock::now();
   PlanResult r = planFingering(lp.piece, keyboard, hand, opt);
@@ -127,6 +128,7 @@ int runPlan(const PlanArgs& a) {
     nlohmann::json j;
     j["piece"] = lp.name;
     j["hands_from"] = lp.handMethod;
+    j["taken_by_other_hand"] = shared;
     j["cost_model"] = a.cost;
     j["hand_model"] = hand.name;
     auto handJson = [](const HandPlanStats& s) {
@@ -150,7 +152,18 @@ int runPlan(const PlanArgs& a) {
     return kExitOk;
   }
   os << "kenban plan: " << lp.name << "\n";
-  os << "hands assigned from: " << lp.handMethod << "\n\n";
+  os << "hands assigned from: " << lp.handMethod << "\n";
+  if (!shared.empty()) {
+    os << "chords wider than a hand: " << shared.size() << (shared.size() == 1 ? " note" : " notes")
+       << " taken by the other hand\n";
+    for (std::size_t k = 0; k < std::min<std::size_t>(shared.size(), 10); ++k) {
+      const Note& n = lp.piece.notes[static_cast<std::size_t>(shared[k])];
+      os << "  note " << shared[k] << " (" << spellPitch(n.pitch) << " at " << num("%.3f", n.onsetSec) << " s): "
+         << handName(n.hand) << " hand\n";
+    }
+    if (shared.size() > 10) os << "  ... and " << shared.size() - 10 << " more\n";
+  }
+  os << "\n";
   if (!a.noList) {
     printHandListing(os, lp.piece, r.finger, Hand::Right);
     os << "\n";

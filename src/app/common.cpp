@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "app/app.h"
+#include "fingering/hand_share.h"
 #include "midi_io/musicxml.h"
 #include "midi_io/smf.h"
 #include "music/hand_split.h"
@@ -90,6 +91,11 @@ LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool str
     throw InputError(out.name + ": the piece has no notes");
   }
   return out;
+}
+
+std::vector<int> shareHands(LoadedPiece& piece, const Keyboard& keyboard, const HandModel& hand) {
+  if (piece.kind == "pig") return {};
+  return shareWideChords(piece.piece, keyboard, hand);
 }
 
 // --- hand and keyboard -------------------------------------------------------------------------

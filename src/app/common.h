@@ -33,6 +33,10 @@ struct LoadedPiece {
 // embedded default piece. Throws InputError naming the file and the problem.
 LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool strict);
 
+// The other hand takes notes of chords wider than a hand (fingering/hand_share.h), except in a
+// PIG file, whose hands are a fingering's. Returns the notes moved.
+std::vector<int> shareHands(LoadedPiece& piece, const Keyboard& keyboard, const HandModel& hand);
+
 // The config folder: $KENBAN_CONFIG_DIR, else the one beside the executable
 // (../share/kenban/config), else the source tree's config/.
 std::filesystem::path configDir();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "fingering/hand_share.h"
 #include "music/key.h"
 
 namespace kenban::session {
@@ -85,6 +86,8 @@ Session::Session(std::optional<Piece> piece, SessionSettings settings, const Key
   freePlay_ = !piece || piece->notes.empty() || settings_.follow.mode == FollowMode::FreePlay;
   if (freePlay_) settings_.follow.mode = FollowMode::FreePlay;
   if (!freePlay_) piece_ = std::move(*piece);
+  // The other hand takes a note of a chord wider than a hand, where it can (fingering/hand_share.h).
+  if (!freePlay_) shareWideChords(piece_, keyboard_, hand_);
   follower_ = std::make_unique<follow::Follower>(piece_, settings_.follow);
   right_ = std::make_unique<HandPlan>();
   left_ = std::make_unique<HandPlan>();

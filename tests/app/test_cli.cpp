@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "music/pig.h"
 #include "test_support.h"
 
 namespace kenban {
@@ -161,6 +162,41 @@ TEST(Cli, PlanReadsRealMidiFilesWithHandsFromTracks) {
     EXPECT_GE(f, 0);
     EXPECT_LE(f, 5);
   }
+}
+
+// prelude.mid's left-hand tenths: where the right hand is free beside them (F2-C3-A3 under the
+// right hand's C4+G4 at 5.254 s), it takes the top note, and the plan says so; where it plays far
+// above (C5+E6 over A3-E4-C5 at 52.799 s), the left hand keeps it. A PIG file keeps its hands.
+TEST(Cli, PlanGivesTheOtherHandTheTopOfATenthItCanTake) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const auto in = corpus / "scores" / "piano-midi.de" / "prelude.mid";
+  CliRun r = run("plan " + in.string() + " --no-list --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const std::vector<int> taken = j["taken_by_other_hand"].get<std::vector<int>>();
+  const std::filesystem::path dir = tempDir();
+  const std::filesystem::path pig = dir / "prelude_fingering.txt";
+  ASSERT_EQ(run("plan " + in.string() + " --no-list --fingering " + pig.string()).status, 0);
+  const Result<Piece> planned = loadPig(pig);
+  ASSERT_TRUE(planned) << planned.error().toString();
+  auto handAt = [&](int pitch, double on) {
+    for (const Note& n : planned->notes) {
+      if (n.pitch == pitch && std::abs(n.onsetSec - on) < 0.002) return n.hand;
+    }
+    return Hand::Unknown;
+  };
+  EXPECT_EQ(handAt(57, 5.254), Hand::Right);  // A3
+  EXPECT_EQ(handAt(48, 5.254), Hand::Left);   // C3
+  EXPECT_EQ(handAt(72, 52.799), Hand::Left);  // C5 under the right hand's C5+E6
+  EXPECT_GE(taken.size(), 5u);
+  EXPECT_LE(taken.size(), 20u);
+  CliRun text = run("plan " + in.string() + " --no-list");
+  EXPECT_NE(text.out.find("notes taken by the other hand"), std::string::npos) << text.out;
+  // The same notes as a PIG file (hands given) stay where the file puts them.
+  CliRun again = run("plan " + pig.string() + " --no-list --json");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_TRUE(nlohmann::json::parse(again.out)["taken_by_other_hand"].empty());
+  std::filesystem::remove_all(dir);
 }
 
 // The figures the textbook corpus must reach (M_high, both hands, mean over pieces).

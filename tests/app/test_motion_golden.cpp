@@ -27,6 +27,7 @@ struct Planned {
 
 Planned planFile(const std::filesystem::path& p, const HandModel& hand) {
   Planned x{loadPiece(p, false), {}};
+  shareHands(x.lp, loadKeyboard(""), hand);
   x.plan = planFingering(x.lp.piece, loadKeyboard(""), hand, loadPlanOptions("speed", ""));
   return x;
 }
@@ -180,8 +181,8 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               "collisions %ld (thumb-under contacts %ld), accidental %ld, peak hand speed %.2f m/s\n",
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
-  // Guards against losing ground on the whole corpus (the figures of this version: 99.86 %,
-  // 134 colliding finger pairs x frames, 26 accidental presses, out of about 410,000 frames;
+  // Guards against losing ground on the whole corpus (the figures of this version: 99.89 %,
+  // 135 colliding finger pairs x frames, 27 accidental presses, out of about 410,000 frames;
   // peak hand speed 7.6 m/s).
   EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.8);
   EXPECT_LE(collisions, 150);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "fingering/hand_share.h"
 #include "midi_io/smf.h"
 #include "music/hand_split.h"
 #include "session/session.h"
@@ -255,7 +256,10 @@ TEST(SessionCorpus, AnUnboundedWindowCommitsTheOfflinePlan) {
     if (!fs::exists(corpus / c.dir)) GTEST_SKIP() << "missing " << (corpus / c.dir);
     const Piece score = readPiece(corpus / c.dir / "midi_score.mid");
     const Piece perf = readPiece(corpus / c.dir / (c.performance + ".mid"));
-    const PlanResult offline = planFingering(score, Keyboard(), defaultHandModel());
+    // The offline plan of the piece as the session plays it: chords wider than a hand shared out.
+    Piece shared = score;
+    shareWideChords(shared, Keyboard(), defaultHandModel());
+    const PlanResult offline = planFingering(shared, Keyboard(), defaultHandModel());
     const auto agreement = [&](const Played& p, int& compared) {
       int same = 0;
       compared = 0;
