@@ -85,9 +85,17 @@ void MotionWindow::update(const Piece& piece, std::span<const int> fingers, doub
         for (int c = 0; c < kPoseParams; ++c) dst[c] = (1.0 - u) * dst[c] + u * n[c];
       }
     }
-    // A hand planned for the first time rests, after its plan, where the plan leaves it.
+    // After its plan, where no plan has gone before (the store grown to the window's end with the
+    // pose it had then), the hand rests where this plan leaves it; a hand planned for the first
+    // time also waits before its plan where the plan finds it.
+    const long storeLast = first0 + static_cast<long>(st.size()) - 1;
+    const long planEnd = std::min(winLast, newLast);
+    if (planEnd >= plannedLast_[h] && planEnd >= first0) {
+      const std::array<double, kPoseParams> rest = st[static_cast<std::size_t>(planEnd - first0)];
+      for (long k = planEnd + 1; k <= storeLast; ++k) st[static_cast<std::size_t>(k - first0)] = rest;
+    }
+    plannedLast_[h] = std::max(plannedLast_[h], planEnd);
     if (!oldUsed) {
-      for (long k = newLast + 1; k <= first0 + static_cast<long>(st.size()) - 1; ++k) st[static_cast<std::size_t>(k - first0)] = nm.frames.back();
       for (long k = first0; k < newFirst; ++k) st[static_cast<std::size_t>(k - first0)] = nm.frames.front();
     }
   }

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -65,6 +66,9 @@ class MotionWindow {
   long firstFrame_ = 0;  // grid index of frames_[0]
   std::deque<std::array<double, kPoseParams>> right_, left_;  // O(1) to forget the oldest
   bool rightUsed_ = false, leftUsed_ = false;
+  // Per hand (right, left), the grid index of the latest frame a plan has written; the frames
+  // after it only rest where the hand was left.
+  std::array<long, 2> plannedLast_{std::numeric_limits<long>::min(), std::numeric_limits<long>::min()};
 };
 
 }  // namespace kenban

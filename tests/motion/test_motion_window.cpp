@@ -68,6 +68,29 @@ TEST(MotionWindow, AWholePieceWindowIsTheOfflinePlan) {
   }
 }
 
+// A window reaching past the piece's end: after the last plan's last frame the hands rest where
+// that plan leaves them, not in a pose left over from an earlier, shorter window.
+TEST(MotionWindow, PastThePiecesEndTheHandsRestWhereTheLastPlanLeftThem) {
+  const Piece p = twoHands();
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  const PlanResult plan = planFingering(p, kb, hand);
+  MotionWindow w(kb, hand);
+  w.update(p, plan.finger, 0.0, 3.0, 0.0);
+  w.update(p, plan.finger, 2.6, 12.0, 2.6);
+  double end = 0.0;
+  for (const Note& n : p.notes) end = std::max(end, n.offsetSec);
+  const MotionSnapshot s = w.snapshot(end + 0.5, 12.0);  // well after the last release
+  ASSERT_GT(s.frameTimes.size(), 100u);
+  const Motion offline = planMotion(p, plan.finger, kb, hand);
+  for (std::size_t i = 0; i < s.frameTimes.size(); ++i) {
+    for (int c = 0; c < kPoseParams; ++c) {
+      ASSERT_NEAR(s.right[i][c], offline.right.frames.back()[c], 1e-9) << "right, t " << s.frameTimes[i] << ", parameter " << c;
+      ASSERT_NEAR(s.left[i][c], offline.left.frames.back()[c], 1e-9) << "left, t " << s.frameTimes[i] << ", parameter " << c;
+    }
+  }
+}
+
 TEST(MotionWindow, SteppingThroughAPieceKeepsTheShownFramesAndHasNoJumpAtTheSeam) {
   const Piece p = twoHands();
   const Keyboard kb;
