@@ -327,6 +327,13 @@ bool clearOfNeighbours(const HandModel& hand, Hand side, const HandPose& p, int 
 bool leavesRoom(const HandModel& hand, Hand side, const HandPose& q, int f) {
   constexpr double kGapMm = 0.3;
   const HandGeometry g = forwardKinematics(hand, side, q);
+  // A thumb held under the hand beyond the middle finger's knuckle (the hand moving on toward the
+  // thumb's side while it keeps its key) is turned as far under as it goes: coming back from there
+  // it must pass through the index finger. A pianist lets it go first.
+  if (f == 0) {
+    const double toLittle = side == Hand::Right ? 1.0 : -1.0;
+    if ((g.fingers[0].padMm.x - g.fingers[2].jointMm[0].x) * toLittle > 0.0) return false;
+  }
   HandPose lifted = q;
   bool anyLifted = false;
   for (int n : {f - 1, f + 1}) {
@@ -1277,7 +1284,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const double approach = on - std::min(0.03, std::max(0.0, on - start) * 0.4);
       // Back in the following posture after the release (or on to the next note of the stroke).
       const double end = chainNext ? nextOn : off + cfg.releaseSec;
-      const double lift = off + std::min(0.03, (end - off) * 0.4);
+      // (Sooner where the hand moved on and took the key from the finger: it would carry the pad
+      // low across the next keys.)
+      const double lift = off + std::min(letGoEarly ? cfg.letGoLiftSec : 0.03, (end - off) * 0.4);
       // Over the key, clear of the black keys' tops where the strike point lies among them, so
       // that a pad coming down between two black keys does not dip into one on its way.
       auto over = [&](const glm::dvec3& at) {

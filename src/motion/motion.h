@@ -105,6 +105,9 @@ struct MotionConfig {
   // A held key may be kept down this shallow (a share of its travel; the check counts a key as
   // down from half its travel) where the hand has moved on.
   double holdPressFraction = 0.65;
+  // A key let go early, where the hand moves on, is left quickly: the pad is over its key top
+  // this soon after the release (else 30 ms), before the hand carries it across the next keys.
+  double letGoLiftSec = 0.015;
   double strikePressFraction = 0.82;  // the same for a strike point moved on its key (check: 80 %)
   int holdSlideTries = 16;   // nearest points of the key tried when the pad must slide
   int strikeMoveTries = 40;  // ... and when the strike point is out of reach

@@ -182,10 +182,10 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Guards against losing ground on the whole corpus (the figures of this version: 99.89 %,
-  // 135 colliding finger pairs x frames, 27 accidental presses, out of about 410,000 frames;
+  // 93 colliding finger pairs x frames, 31 accidental presses, out of about 410,000 frames;
   // peak hand speed 7.6 m/s).
   EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.8);
-  EXPECT_LE(collisions, 150);
+  EXPECT_LE(collisions, 110);
   EXPECT_LE(accidental, 60);
   EXPECT_LE(peak, 12.0);
 }

@@ -2,6 +2,7 @@
 // that the check measures as played (keys pressed at their onsets, frame F1, joint limits).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -653,6 +654,63 @@ TEST(Motion, LegatoIntoANeighbourLetsGoBeforeTheyTouch) {
 // middle finger, still on its way up as the index presses, lets go in time.
 TEST(Motion, LegatoEndingJustBeforeTheNeighbourPressesLetsGoInTime) {
   legatoLine({83, 81, 80, 81, 80, 81}, {5, 3, 2, 3, 2, 3}, Hand::Right, 0.125);
+}
+
+// Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
+// to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
+// G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
+// its release it would swing back out through the index finger. It lets go first.
+TEST(Motion, AThumbTheHandMovesOnFromLetsGoBeforeItIsTurnedUnderTheHand) {
+  const std::vector<std::array<double, 4>> notes = {
+      {68, 0.500, 0.749, 1}, {80, 0.500, 0.749, 4}, {64, 0.750, 0.999, 1}, {76, 0.750, 0.999, 4},
+      {69, 1.000, 1.499, 1}, {81, 1.000, 1.499, 4}, {85, 1.500, 1.624, 4}, {86, 1.625, 1.749, 5},
+      {85, 1.750, 1.874, 4}, {83, 1.875, 1.999, 2}, {81, 2.000, 2.124, 1}, {83, 2.125, 2.249, 2},
+      {81, 2.250, 2.374, 1}, {80, 2.375, 2.499, 4}, {78, 2.500, 2.624, 3}, {81, 2.625, 2.749, 5},
+      {80, 2.750, 2.874, 4}, {78, 2.875, 2.999, 3}, {77, 3.000, 3.124, 2}};
+  Piece p;
+  std::vector<int> fingers;
+  for (const auto& n : notes) {
+    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Right, n[1], n[2]));
+    fingers.push_back(static_cast<int>(n[3]));
+  }
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  // While the thumb keeps a key down, its pad is never beyond the middle finger's knuckle.
+  const Keyboard kb;
+  const HandModel& hand = defaultHandModel();
+  int held = 0;
+  for (const auto& frame : m.right.frames) {
+    const HandGeometry g = forwardKinematics(hand, Hand::Right, HandPose::fromParams(frame));
+    const glm::dvec3& pad = g.fingers[0].padMm;
+    const int k = keyUnder(kb, pad.x, pad.y);
+    if (k < 0 || kb.key(k).topZMm - pad.z < 0.5 * kb.key(k).travelMm) continue;
+    ++held;
+    EXPECT_LE(pad.x, g.fingers[2].jointMm[0].x) << "thumb pad " << pad.x << " mm, middle knuckle " << g.fingers[2].jointMm[0].x;
+  }
+  EXPECT_GT(held, 20);
+}
+
+// Clair de lune, bars 39-40 (75.23 to 76.77 s, shifted by 74.1 s), left hand: the thumb lets go of Bb2 as the hand
+// sets off for Gb3-Bb3-Db4 (5-3-1). Let go, it comes up over its key at once; lingering there
+// while the hand carries it, it would meet the index finger on the way.
+TEST(Motion, AKeyTheHandTakesFromTheFingerIsLeftQuickly) {
+  // (To the microsecond, on the file's frame grid: this single frame's contact depends on it.)
+  const std::vector<std::array<double, 4>> notes = {
+      {34, 1.128642, 3.181393, 5}, {46, 1.128642, 3.181393, 1}, {54, 1.656843, 2.163600, 5},
+      {58, 1.656843, 2.667107, 3}, {61, 1.656843, 2.667107, 1}, {56, 2.163600, 2.667107, 4}};
+  Piece p;
+  std::vector<int> fingers;
+  for (const auto& n : notes) {
+    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Left, n[1], n[2]));
+    fingers.push_back(static_cast<int>(n[3]));
+  }
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  EXPECT_GE(m.heldReleasedEarly, 1);  // the thumb's Bb2
 }
 
 // A finger crossing over the thumb onto the key beside it (two runs of the Mozart sonata K. 545,
