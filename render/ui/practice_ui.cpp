@@ -294,7 +294,23 @@ void panelInput(Ctx& c) {
 
 void panelPiece(Ctx& c) {
   const UiModel& m = c.model;
-  ImGui::TextWrapped("%s", m.pieceName.empty() ? "(built-in piece)" : m.pieceName.c_str());
+  // The file's name on a line of its own, its folder below in grey (wrapped), the whole path in
+  // a tooltip: a long path wrapped as one text broke the name itself across lines.
+  if (m.pieceName.empty()) {
+    ImGui::TextUnformatted("(built-in piece)");
+  } else {
+    const std::string name = fileName(m.pieceName);
+    ImGui::TextUnformatted(name.c_str());
+    keep(c, "piece.name");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", m.pieceName.c_str());
+    if (name.size() < m.pieceName.size()) {
+      const std::string folder = m.pieceName.substr(0, m.pieceName.size() - name.size());
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+      ImGui::TextWrapped("%s", folder.c_str());
+      ImGui::PopStyleColor();
+      keep(c, "piece.folder");
+    }
+  }
   if (m.loadProgress) {
     const float p = std::isfinite(*m.loadProgress) ? std::clamp(*m.loadProgress, 0.0f, 1.0f) : 0.0f;
     ImGui::ProgressBar(p, ImVec2(-1, 0), "loading");

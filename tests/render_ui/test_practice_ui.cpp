@@ -444,6 +444,23 @@ TEST_F(PracticeUi, AtTheUsualSizeEveryPanelFits) {
   EXPECT_LT(state.rects.at("hand.lookahead").x1, state.rects.at("take.strip").x0) << "the columns do not overlap";
 }
 
+// The piece's file name stands on one line, whole; its folder goes below it.
+TEST_F(PracticeUi, ThePieceIsNamedByItsFileWithItsFolderBelow) {
+  model.pieceName = "/work/shared/corpus/scores/piano-midi.de/a rather long name of a prelude.mid";
+  toPractice();
+  ASSERT_TRUE(state.rects.count("piece.name"));
+  ASSERT_TRUE(state.rects.count("piece.folder"));
+  const auto& name = state.rects.at("piece.name");
+  const auto& folder = state.rects.at("piece.folder");
+  EXPECT_LT(name.y1 - name.y0, 1.5f * ImGui::GetTextLineHeight()) << "the name is broken across lines";
+  EXPECT_GE(folder.y0, name.y1 - 0.5f) << "the folder is below the name";
+  model.pieceName = "prelude.mid";
+  state.rects.clear();
+  settle();
+  EXPECT_TRUE(state.rects.count("piece.name"));
+  EXPECT_FALSE(state.rects.count("piece.folder")) << "no folder to show";
+}
+
 TEST_F(PracticeUi, SizesFollowTheScale) {
   settle();
   const float w1 = state.rects.at("start.Follow").x1 - state.rects.at("start.Follow").x0;
