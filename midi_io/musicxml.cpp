@@ -98,6 +98,9 @@ struct BarForm {
   int repeatTimes = 2;
   std::vector<int> endingStart;  // the passes this measure's ending is played on; empty = no ending starts
   bool endingStop = false;       // an ending ends at this measure
+  // Jumps (<sound> attributes): the segno and the coda a jump goes to; D.C. and D.S. at the end of
+  // this measure; after such a jump, Fine ends the piece here and To Coda goes on at the coda.
+  bool segno = false, coda = false, daCapo = false, dalSegno = false, fine = false, toCoda = false;
 };
 
 struct Measure {
@@ -348,6 +351,7 @@ class MeasureReader {
 
   void readDirection(const pugi::xml_node& d, double cursor, PartState& st, Measure& m) {
     for (pugi::xml_node dt : d.children("direction-type")) {
+      if (dt.child("segno")) m.form.segno = true;  // (a coda sign marks both To Coda and the coda: <sound> tells)
       for (pugi::xml_node p : dt.children("pedal")) {
         const std::string_view type = p.attribute("type").value();
         if (type == "start" || type == "resume") m.pedals.emplace_back(cursor, 127);
@@ -362,6 +366,13 @@ class MeasureReader {
   }
 
   void readSound(const pugi::xml_node& s, double cursor, PartState& st, Measure& m) {
+    BarForm& f = m.form;
+    f.segno = f.segno || s.attribute("segno");
+    f.coda = f.coda || s.attribute("coda");
+    f.daCapo = f.daCapo || std::string_view(s.attribute("dacapo").value()) == "yes";
+    f.dalSegno = f.dalSegno || s.attribute("dalsegno");
+    f.fine = f.fine || s.attribute("fine");
+    f.toCoda = f.toCoda || s.attribute("tocoda");
     if (pugi::xml_attribute t = s.attribute("tempo")) {
       const std::optional<double> v = parseNumber(t.value());
       if (v && *v > 0 && *v < 10000) {
@@ -422,7 +433,10 @@ class MeasureReader {
 // --- repeats ----------------------------------------------------------------------------------------
 // The order the measures are played in: back to the last forward repeat (or the start, or the
 // measure after the last repeat played out) at each backward repeat, the endings whose numbers hold
-// the current pass, and the others skipped.
+// the current pass, and the others skipped. At the end of a measure marked D.C. (da capo) or D.S.
+// (dal segno), the first time it is played, the music goes back to the start or to the segno and
+// is played again as a pianist plays it: without its repeats, taking the last ending of each, to
+// the Fine (where there is one) or on at the coda from the To Coda.
 std::vector<std::size_t> playOrder(const std::vector<BarForm>& ms, std::vector<std::string>& warnings,
                                    const std::string& name) {
   std::vector<std::size_t> order;
@@ -431,6 +445,14 @@ std::vector<std::size_t> playOrder(const std::vector<BarForm>& ms, std::vector<s
   int pass = 1;
   std::size_t i = 0;
   bool cameBack = false;
+  bool jumped = false;  // after the D.C. or D.S.
+  // Whether the ending starting at measure e is the last of its group (no ending starts right
+  // after it ends).
+  auto lastEnding = [&](std::size_t e) {
+    std::size_t j = e;
+    while (j < ms.size() && !ms[j].endingStop) ++j;
+    return j + 1 >= ms.size() || ms[j + 1].endingStart.empty();
+  };
   while (i < ms.size()) {
     if (order.size() >= kMaxPlayedMeasures) {
       warnings.push_back(name + ": the repeats play more than " + std::to_string(kMaxPlayedMeasures) +
@@ -443,14 +465,44 @@ std::vector<std::size_t> playOrder(const std::vector<BarForm>& ms, std::vector<s
       pass = 1;
     }
     cameBack = false;
-    if (!m.endingStart.empty() && std::find(m.endingStart.begin(), m.endingStart.end(), pass) == m.endingStart.end()) {
+    const bool skipEnding = jumped ? !m.endingStart.empty() && !lastEnding(i)
+                                   : !m.endingStart.empty() && std::find(m.endingStart.begin(), m.endingStart.end(), pass) == m.endingStart.end();
+    if (skipEnding) {
       std::size_t j = i;
       while (j < ms.size() && !ms[j].endingStop) ++j;
       i = j + 1;  // past this ending
       continue;
     }
     order.push_back(i);
-    if (m.backwardRepeat) {
+    if (jumped && m.fine) break;
+    if (jumped && m.toCoda) {
+      std::size_t c = i + 1;
+      while (c < ms.size() && !ms[c].coda) ++c;
+      if (c < ms.size()) {
+        i = c;
+        continue;
+      }
+      warnings.push_back(name + ": measure " + std::to_string(i + 1) + " says To Coda, but no coda follows; played on");
+    }
+    if (!jumped && (m.daCapo || m.dalSegno)) {
+      std::size_t to = 0;
+      if (m.dalSegno) {
+        to = ms.size();
+        for (std::size_t k = 0; k <= i; ++k) {
+          if (ms[k].segno) to = k;
+        }
+      }
+      if (to < ms.size()) {
+        jumped = true;
+        i = to;
+        pass = 1;
+        sectionStart = to;
+        cameBack = true;  // (a forward repeat there is not a new section: its repeat is not taken)
+        continue;
+      }
+      warnings.push_back(name + ": measure " + std::to_string(i + 1) + " says D.S., but no segno comes before it; played on");
+    }
+    if (m.backwardRepeat && !jumped) {
       if (jumps[i] < m.repeatTimes - 1) {
         ++jumps[i];
         ++pass;

@@ -7,7 +7,10 @@
 //  - ties join their notes into one held note; a unison of two voices is one note; tuplets are in the
 //    durations already; staccato sounds half the written length, staccatissimo a quarter.
 //  - repeats (forward and backward barlines, times="N") and first/second endings are played out as a
-//    pianist plays them. D.C., D.S. and coda jumps are not followed: the music is read once through.
+//    pianist plays them. D.C. and D.S. (<sound dacapo="yes">, dalsegno, with segno, fine, tocoda
+//    and coda) are taken once, at the end of their measure: the music played again keeps no repeats
+//    and takes the last ending of each, to the Fine, or on at the coda from the To Coda. Words alone
+//    ("D.C. al Fine" with no <sound>) are not read as jumps.
 //  - grace notes are played on the beat, a thirty-second note each (together at most half the note
 //    they lead to), and that note starts after them, as the classical style and score players do.
 //  - tempo from <sound tempo>, 120 quarters a minute until the first; velocity from the note's

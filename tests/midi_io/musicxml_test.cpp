@@ -195,6 +195,54 @@ TEST(MusicXml, RepeatsAndEndingsArePlayedOut) {
   EXPECT_DOUBLE_EQ(p.notes[8].onsetSec, 16.0);
 }
 
+// D.C. al Fine, D.S. al Coda: the jumps are taken once, as a pianist plays them; the music played
+// again keeps no repeats and takes the last ending.
+TEST(MusicXml, DaCapoAndDalSegnoArePlayedOut) {
+  const auto bar = [](int n, const std::string& step, const std::string& inside) {
+    return "<measure number=\"" + std::to_string(n) + "\">" + (n == 1 ? std::string("<attributes><divisions>1</divisions></attributes>") : "") +
+           inside + note(step, 4, 4) + "</measure>";
+  };
+  const auto pitches = [](const Piece& p) {
+    std::vector<int> v;
+    for (const Note& n : p.notes) v.push_back(n.pitch);
+    return v;
+  };
+  const std::string fwd = "<barline location=\"left\"><repeat direction=\"forward\"/></barline>";
+  const std::string bwd = "<barline location=\"right\"><repeat direction=\"backward\"/></barline>";
+  {  // | 1 |: 2 :| 3 Fine | 4 D.C. al Fine |  ->  1 2 2 3 4 1 2 3
+    const std::string m = bar(1, "C", "") + bar(2, "D", fwd + bwd) +
+                          bar(3, "E", "<direction><direction-type><words>Fine</words></direction-type><sound fine=\"yes\"/></direction>") +
+                          bar(4, "F", "<sound dacapo=\"yes\"/>");
+    const Piece p = read(score(m));
+    EXPECT_EQ(pitches(p), (std::vector<int>{60, 62, 62, 64, 65, 60, 62, 64}));
+    EXPECT_EQ(p.barStartsSec.size(), 8u);
+    EXPECT_TRUE(p.warnings.empty());
+  }
+  {  // | 1 | 2 segno | 3 To Coda | 4 D.S. al Coda | 5 coda | 6 |  ->  1 2 3 4 2 3 5 6
+    const std::string m = bar(1, "C", "") + bar(2, "D", "<direction><direction-type><segno/></direction-type></direction>") +
+                          bar(3, "E", "<direction><direction-type><coda/></direction-type><sound tocoda=\"c\"/></direction>") +
+                          bar(4, "F", "<direction><direction-type><words>D.S. al Coda</words></direction-type><sound dalsegno=\"s\"/></direction>") +
+                          bar(5, "G", "<direction><direction-type><coda/></direction-type><sound coda=\"c\"/></direction>") +
+                          bar(6, "A", "");
+    EXPECT_EQ(pitches(read(score(m))), (std::vector<int>{60, 62, 64, 65, 62, 64, 67, 69}));
+  }
+  {  // first and second endings before a D.C.: the second is taken after the jump
+     // | 1 |: 2 (1.) :| 3 (2.) | 4 D.C. |  ->  1 2 1 3 4 1 3 4
+    const std::string m =
+        bar(1, "C", fwd) +
+        bar(2, "D", "<barline location=\"left\"><ending number=\"1\" type=\"start\"/></barline><barline location=\"right\"><ending number=\"1\" type=\"stop\"/><repeat direction=\"backward\"/></barline>") +
+        bar(3, "E", "<barline location=\"left\"><ending number=\"2\" type=\"start\"/></barline><barline location=\"right\"><ending number=\"2\" type=\"discontinue\"/></barline>") +
+        bar(4, "F", "<sound dacapo=\"yes\"/>");
+    EXPECT_EQ(pitches(read(score(m))), (std::vector<int>{60, 62, 60, 64, 65, 60, 64, 65}));
+  }
+  {  // D.S. with no segno: a warning, and the music goes on
+    const Piece p = read(score(bar(1, "C", "") + bar(2, "D", "<sound dalsegno=\"s\"/>") + bar(3, "E", "")));
+    EXPECT_EQ(pitches(p), (std::vector<int>{60, 62, 64}));
+    ASSERT_EQ(p.warnings.size(), 1u);
+    EXPECT_NE(p.warnings[0].find("no segno"), std::string::npos) << p.warnings[0];
+  }
+}
+
 // --- fingerings and pedal -----------------------------------------------------------------------
 TEST(MusicXml, WrittenFingeringsAreFixedAndThePedalIsRead) {
   const std::string m =
