@@ -87,8 +87,13 @@ struct RawNote {
   int finger = 0;
   int fingerEnd = 0;
   int velocity = 64;
+  int arpeggiate = 0;  // a rolled chord's note (<arpeggiate>): +1 rolled upward, -1 downward
   std::string spelling;
 };
+
+// A rolled chord's notes follow each other this far apart, from the bottom (or from the top,
+// rolled downward), and are held together to the chord's end.
+constexpr double kRollStepSec = 0.04;
 
 // What a measure says of the score's form: its repeats, endings and time signature.
 struct BarForm {
@@ -315,6 +320,9 @@ class MeasureReader {
       ties(n.child("notations").children("tied"));
     }
     readFingering(n, r);
+    if (pugi::xml_node a = n.child("notations").child("arpeggiate")) {
+      r.arpeggiate = std::string_view(a.attribute("direction").value()) == "down" ? -1 : 1;
+    }
     // Staccato shortens the note; a chord's notes share the marking of any of them.
     double shorten = 1.0;
     for (pugi::xml_node art : n.child("notations").children("articulations")) {
@@ -672,6 +680,17 @@ Piece readDocument(const pugi::xml_document& doc, const Lines& lines, const std:
         Note n;
         n.onsetSec = clock.seconds(onQ);
         n.offsetSec = std::max(clock.seconds(offQ), n.onsetSec);
+        if (r->arpeggiate != 0) {
+          // Its place in the roll: the rolled notes struck with it (both staves of the part) that
+          // come before it, from the bottom or the top.
+          int step = 0;
+          for (const RawNote& o : m.notes) {
+            if (&o == r || o.arpeggiate == 0 || std::abs(o.posQ - r->posQ) > 1e-9) continue;
+            step += (r->arpeggiate > 0 ? o.pitch < r->pitch : o.pitch > r->pitch) ? 1 : 0;
+          }
+          const double rolled = n.onsetSec + step * kRollStepSec;
+          n.onsetSec = std::max(n.onsetSec, std::min(rolled, n.offsetSec - 0.5 * (n.offsetSec - n.onsetSec)));
+        }
         n.pitch = r->pitch;
         n.velocity = r->velocity;
         n.offVelocity = 64;

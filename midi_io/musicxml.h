@@ -11,6 +11,10 @@
 //    and coda) are taken once, at the end of their measure: the music played again keeps no repeats
 //    and takes the last ending of each, to the Fine, or on at the coda from the To Coda. Words alone
 //    ("D.C. al Fine" with no <sound>) are not read as jumps.
+//  - a rolled chord (<arpeggiate>, on the notes of both staves where both are marked) is struck
+//    note by note, 40 ms apart, from the bottom (from the top where direction="down"), each held
+//    to the chord's end (at most half its length late). Trills and other ornaments are played as
+//    their written note.
 //  - grace notes are played on the beat, a thirty-second note each (together at most half the note
 //    they lead to), and that note starts after them, as the classical style and score players do.
 //  - tempo from <sound tempo>, 120 quarters a minute until the first; velocity from the note's

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <map>
 #include <vector>
 
 #include "midi_io/musicxml.h"
@@ -240,6 +241,58 @@ TEST(MusicXml, DaCapoAndDalSegnoArePlayedOut) {
     EXPECT_EQ(pitches(p), (std::vector<int>{60, 62, 64}));
     ASSERT_EQ(p.warnings.size(), 1u);
     EXPECT_NE(p.warnings[0].find("no segno"), std::string::npos) << p.warnings[0];
+  }
+}
+
+// A rolled chord (<arpeggiate>) is struck note by note from the bottom (from the top, rolled
+// downward), 40 ms apart, across both staves where both are marked, and held together to its end.
+TEST(MusicXml, RolledChordsAreStruckNoteByNote) {
+  const std::string arp = "<notations><arpeggiate/></notations>";
+  const std::string down = "<notations><arpeggiate direction=\"down\"/></notations>";
+  const auto measure = [&](const std::string& mark, bool second) {
+    return "<measure number=\"1\">" + kAttr4 + note("C", 4, 8, mark) + note("E", 4, 8, "<chord/>" + mark) +
+           note("G", 4, 8, "<chord/>" + mark) + "</measure>" +
+           (second ? "<measure number=\"2\">" + note("C", 4, 8) + note("G", 4, 8, "<chord/>") + "</measure>" : "");
+  };
+  const auto onsets = [](const Piece& p) {
+    std::map<int, double> on;
+    for (const Note& n : p.notes) {
+      if (n.onsetSec < 2.0) on[n.pitch] = n.onsetSec;
+    }
+    return on;
+  };
+  {
+    const Piece p = read(score(measure(arp, true)));
+    const auto on = onsets(p);
+    EXPECT_DOUBLE_EQ(on.at(60), 0.0);
+    EXPECT_NEAR(on.at(64), 0.04, 1e-9);
+    EXPECT_NEAR(on.at(67), 0.08, 1e-9);
+    for (const Note& n : p.notes) {
+      if (n.onsetSec < 2.0) {
+        EXPECT_DOUBLE_EQ(n.offsetSec, 2.0) << n.pitch;
+      }
+    }
+    // The next, unmarked chord is struck together.
+    int together = 0;
+    for (const Note& n : p.notes) together += n.onsetSec == 2.0 ? 1 : 0;
+    EXPECT_EQ(together, 2);
+  }
+  {
+    const auto on = onsets(read(score(measure(down, false))));
+    EXPECT_DOUBLE_EQ(on.at(67), 0.0);
+    EXPECT_NEAR(on.at(64), 0.04, 1e-9);
+    EXPECT_NEAR(on.at(60), 0.08, 1e-9);
+  }
+  {  // both staves of a grand staff rolled as one: the left hand's notes first
+    const std::string m = "<measure number=\"1\"><attributes><divisions>2</divisions><staves>2</staves></attributes>" +
+                          note("E", 4, 8, arp + "<staff>1</staff>") + note("C", 5, 8, "<chord/>" + arp + "<staff>1</staff>") +
+                          "<backup><duration>8</duration></backup>" + note("C", 3, 8, arp + "<staff>2</staff>") +
+                          note("G", 3, 8, "<chord/>" + arp + "<staff>2</staff>") + "</measure>";
+    const auto on = onsets(read(score(m)));
+    EXPECT_DOUBLE_EQ(on.at(48), 0.0);
+    EXPECT_NEAR(on.at(55), 0.04, 1e-9);
+    EXPECT_NEAR(on.at(64), 0.08, 1e-9);
+    EXPECT_NEAR(on.at(72), 0.12, 1e-9);
   }
 }
 
