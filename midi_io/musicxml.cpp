@@ -454,11 +454,14 @@ std::vector<std::size_t> playOrder(const std::vector<BarForm>& ms, std::vector<s
   std::size_t i = 0;
   bool cameBack = false;
   bool jumped = false;  // after the D.C. or D.S.
-  // Whether the ending starting at measure e is the last of its group (no ending starts right
-  // after it ends).
+  // The measure where the ending starting at measure e ends (or the last measure).
+  auto endingEnd = [&](std::size_t e) {
+    while (e < ms.size() && !ms[e].endingStop) ++e;
+    return e;
+  };
+  // Whether that ending is the last of its group (no ending starts right after it ends).
   auto lastEnding = [&](std::size_t e) {
-    std::size_t j = e;
-    while (j < ms.size() && !ms[j].endingStop) ++j;
+    const std::size_t j = endingEnd(e);
     return j + 1 >= ms.size() || ms[j + 1].endingStart.empty();
   };
   while (i < ms.size()) {
@@ -476,9 +479,7 @@ std::vector<std::size_t> playOrder(const std::vector<BarForm>& ms, std::vector<s
     const bool skipEnding = jumped ? !m.endingStart.empty() && !lastEnding(i)
                                    : !m.endingStart.empty() && std::find(m.endingStart.begin(), m.endingStart.end(), pass) == m.endingStart.end();
     if (skipEnding) {
-      std::size_t j = i;
-      while (j < ms.size() && !ms[j].endingStop) ++j;
-      i = j + 1;  // past this ending
+      i = endingEnd(i) + 1;  // past this ending
       continue;
     }
     order.push_back(i);

@@ -9,10 +9,9 @@
 //  - it lies beyond the other hand's notes on the side facing this hand (below all of the right
 //    hand's notes struck with it, held at its onset or struck while it sounds; above the left
 //    hand's), so the hands do not cross;
-//  - with the other hand's chord at that onset it makes at most five notes, within the other
-//    hand's comfortable span;
-//  - the other hand's chords just before and after it (within nearSec) lie within the
-//    comfortable span of it too, so that the other hand does not leap to take it.
+//  - with the other hand's chord at that onset it makes at most five notes;
+//  - every note the other hand strikes within nearSec of it lies within that hand's comfortable
+//    span of it (so its chord there does too), so that the other hand does not leap to take it.
 // Where that does not hold, the note stays: the plan and the motion report it if it is beyond
 // the hand.
 #pragma once
@@ -25,7 +24,7 @@
 namespace kenban {
 
 struct HandShareOptions {
-  double nearSec = 0.5;  // the other hand's neighbouring chords this close in time count
+  double nearSec = 0.5;  // the other hand's notes struck this close in time count
 };
 
 // Moves such notes to the other hand (Note::hand) and returns their indices, in onset order.

@@ -477,6 +477,17 @@ Fingered planFingered(const Piece& p, const std::vector<int>& fingers, const Mot
   return out;
 }
 
+// planFingered for notes of one hand given as {pitch, onset, offset, finger}.
+Fingered planNotes(Hand hand, const std::vector<std::array<double, 4>>& notes) {
+  Piece p;
+  std::vector<int> fingers;
+  for (const auto& n : notes) {
+    p.notes.push_back(note(static_cast<int>(n[0]), hand, n[1], n[2]));
+    fingers.push_back(static_cast<int>(n[3]));
+  }
+  return planFingered(p, fingers);
+}
+
 // A dyad held long (ring on F5, little finger on Ab5, the little finger stretched onto the black
 // key's front) keeps both keys down to its release: the wrist stays near where it struck instead
 // of drifting toward the next notes' depth, which would pull the little finger off its key.
@@ -661,19 +672,12 @@ TEST(Motion, LegatoEndingJustBeforeTheNeighbourPressesLetsGoInTime) {
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
 // its release it would swing back out through the index finger. It lets go first.
 TEST(Motion, AThumbTheHandMovesOnFromLetsGoBeforeItIsTurnedUnderTheHand) {
-  const std::vector<std::array<double, 4>> notes = {
+  const auto [m, r] = planNotes(Hand::Right, {
       {68, 0.500, 0.749, 1}, {80, 0.500, 0.749, 4}, {64, 0.750, 0.999, 1}, {76, 0.750, 0.999, 4},
       {69, 1.000, 1.499, 1}, {81, 1.000, 1.499, 4}, {85, 1.500, 1.624, 4}, {86, 1.625, 1.749, 5},
       {85, 1.750, 1.874, 4}, {83, 1.875, 1.999, 2}, {81, 2.000, 2.124, 1}, {83, 2.125, 2.249, 2},
       {81, 2.250, 2.374, 1}, {80, 2.375, 2.499, 4}, {78, 2.500, 2.624, 3}, {81, 2.625, 2.749, 5},
-      {80, 2.750, 2.874, 4}, {78, 2.875, 2.999, 3}, {77, 3.000, 3.124, 2}};
-  Piece p;
-  std::vector<int> fingers;
-  for (const auto& n : notes) {
-    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Right, n[1], n[2]));
-    fingers.push_back(static_cast<int>(n[3]));
-  }
-  const auto [m, r] = planFingered(p, fingers);
+      {80, 2.750, 2.874, 4}, {78, 2.875, 2.999, 3}, {77, 3.000, 3.124, 2}});
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
   EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
@@ -697,16 +701,9 @@ TEST(Motion, AThumbTheHandMovesOnFromLetsGoBeforeItIsTurnedUnderTheHand) {
 // while the hand carries it, it would meet the index finger on the way.
 TEST(Motion, AKeyTheHandTakesFromTheFingerIsLeftQuickly) {
   // (To the microsecond, on the file's frame grid: this single frame's contact depends on it.)
-  const std::vector<std::array<double, 4>> notes = {
+  const auto [m, r] = planNotes(Hand::Left, {
       {34, 1.128642, 3.181393, 5}, {46, 1.128642, 3.181393, 1}, {54, 1.656843, 2.163600, 5},
-      {58, 1.656843, 2.667107, 3}, {61, 1.656843, 2.667107, 1}, {56, 2.163600, 2.667107, 4}};
-  Piece p;
-  std::vector<int> fingers;
-  for (const auto& n : notes) {
-    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Left, n[1], n[2]));
-    fingers.push_back(static_cast<int>(n[3]));
-  }
-  const auto [m, r] = planFingered(p, fingers);
+      {58, 1.656843, 2.667107, 3}, {61, 1.656843, 2.667107, 1}, {56, 2.163600, 2.667107, 4}});
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
   EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
