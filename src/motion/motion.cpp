@@ -1167,8 +1167,22 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           q.jointDeg[f] = a.jointDeg;
           q.jointDeg[g] = b.jointDeg;
           const HandGeometry gq = forwardKinematics(hand, side, q);
-          if (capsuleGap(gq.fingers[f], gq.fingers[g], cfg.legatoGapMm) >= cfg.legatoGapMm) continue;
-          off = std::max(on + minPress, std::min(off, onJ - cfg.legatoLiftSec));
+          bool touch = capsuleGap(gq.fingers[f], gq.fingers[g], cfg.legatoGapMm) < cfg.legatoGapMm;
+          double liftBy = cfg.legatoLiftSec;
+          if (!touch) {
+            // Clear while both are down, but not on the way up (a finger curls as it lifts, and
+            // one turned toward its neighbour swings into it): this one's key is up by the time
+            // the neighbour's goes down.
+            liftBy = cfg.keyDownSec;
+            glm::dvec3 up = pressedTarget(i);
+            up.z = key.topZMm + 0.3;
+            HandPose r = q;
+            r.jointDeg[f] = solveStrike(hand, side, q, f, up).jointDeg;
+            const HandGeometry gr = forwardKinematics(hand, side, r);
+            touch = capsuleGap(gr.fingers[f], gr.fingers[g], cfg.legatoGapMm) < cfg.legatoGapMm;
+          }
+          if (!touch) continue;
+          off = std::max(on + minPress, std::min(off, onJ - liftBy));
           break;
         }
       }

@@ -667,6 +667,22 @@ TEST(Motion, LegatoEndingJustBeforeTheNeighbourPressesLetsGoInTime) {
   legatoLine({83, 81, 80, 81, 80, 81}, {5, 3, 2, 3, 2, 3}, Hand::Right, 0.125);
 }
 
+// An E-flat major scale, right hand (test_scales_all_keys.xml, 38.0 to 39.5 s), each note held
+// into the next: the index holds G4 into the middle finger's Ab4. Both down, the two fingers,
+// turned toward each other, just clear; but the index curls as it lifts and its middle joint
+// swings into the middle finger coming down. Its key is up by the time the neighbour's goes down.
+TEST(Motion, AFingerThatWouldTouchItsNeighbourOnTheWayUpLetsGoAsTheNeighbourPresses) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {63, 0.50, 0.75, 3}, {65, 0.75, 1.00, 1}, {67, 1.00, 1.25, 2}, {68, 1.25, 1.50, 3},
+      {70, 1.50, 1.75, 4}, {72, 1.75, 2.00, 1}, {74, 2.00, 2.25, 2}});
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  // G4 stays down until just before Ab4 goes down: no earlier than keyDownSec and a frame.
+  const double want = (1.25 - 1.00 - MotionConfig{}.keyDownSec) * m.fps - 1.0;
+  EXPECT_GE(framesPressed(m, Hand::Right, 2, 67, 0.5), static_cast<int>(want));
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
