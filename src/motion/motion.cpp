@@ -1159,29 +1159,30 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         // finger is still near its key then, on its way up.)
         for (; it != other.end() && piece.notes[*it].onsetSec < off + cfg.legatoLiftSec; ++it) {
           const double onJ = piece.notes[*it].onsetSec;
-          HandPose q = poseAt(w, onJ, hand);
-          // (Where a finger does not reach its key there, its nearest posture: a hold slides or
-          // lets go later, and a strike moves on its key, near where that posture is.)
-          const StrikeIk a = solveStrike(hand, side, q, f, pressedTarget(i));
-          const StrikeIk b = solveStrike(hand, side, q, g, pressedTarget(*it));
-          q.jointDeg[f] = a.jointDeg;
-          q.jointDeg[g] = b.jointDeg;
-          const HandGeometry gq = forwardKinematics(hand, side, q);
-          bool touch = capsuleGap(gq.fingers[f], gq.fingers[g], cfg.legatoGapMm) < cfg.legatoGapMm;
-          double liftBy = cfg.legatoLiftSec;
-          if (!touch) {
-            // Clear while both are down, but not on the way up (a finger curls as it lifts, and
-            // one turned toward its neighbour swings into it): this one's key is up by the time
-            // the neighbour's goes down.
-            liftBy = cfg.keyDownSec;
-            glm::dvec3 up = pressedTarget(i);
-            up.z = key.topZMm + 0.3;
+          const HandPose q = poseAt(w, onJ, hand);
+          // Whether the two fingers, their pads at these points (from where the hand is at the
+          // neighbour's onset), come closer than legatoGapMm. (Where a finger does not reach
+          // its key there, its nearest posture: a hold slides or lets go later, and a strike
+          // moves on its key, near where that posture is.)
+          auto touch = [&](const glm::dvec3& atF, const glm::dvec3& atG) {
             HandPose r = q;
-            r.jointDeg[f] = solveStrike(hand, side, q, f, up).jointDeg;
+            r.jointDeg[f] = solveStrike(hand, side, q, f, atF).jointDeg;
+            r.jointDeg[g] = solveStrike(hand, side, q, g, atG).jointDeg;
             const HandGeometry gr = forwardKinematics(hand, side, r);
-            touch = capsuleGap(gr.fingers[f], gr.fingers[g], cfg.legatoGapMm) < cfg.legatoGapMm;
+            return capsuleGap(gr.fingers[f], gr.fingers[g], cfg.legatoGapMm) < cfg.legatoGapMm;
+          };
+          const glm::dvec3 downF = pressedTarget(i), downG = pressedTarget(*it);
+          const glm::dvec3 topF(downF.x, downF.y, key.topZMm + 0.3);
+          const glm::dvec3 topG(downG.x, downG.y, kb.key(piece.notes[*it].pitch).topZMm + 0.3);
+          // Touching with both keys down, or as the neighbour comes down onto its key: this one
+          // lets go legatoLiftSec before. Clear then, but touching on the way up (a finger curls
+          // as it lifts, and one turned toward its neighbour swings into it): its key is up by
+          // the time the neighbour's goes down.
+          double liftBy = cfg.legatoLiftSec;
+          if (!touch(downF, downG) && !touch(downF, topG)) {
+            if (!touch(topF, downG)) continue;
+            liftBy = cfg.keyDownSec;
           }
-          if (!touch) continue;
           off = std::max(on + minPress, std::min(off, onJ - liftBy));
           break;
         }

@@ -39,9 +39,11 @@ struct MotionConfig {
   // repeatLiftSec before that onset, to come back up over the key.
   double minPressSec = 0.01;
   double repeatLiftSec = 0.012;
-  // A finger whose held key would touch a neighbour pressing the next key (while the key is
-  // held, or up to this long after its release, when the finger is still on its way up) lets go
-  // this long before that onset.
+  // A finger whose held key would touch a neighbour pressing the next key (both down, or the
+  // neighbour touching its key top; while the key is held, or up to this long after its
+  // release, when the finger is still on its way up) lets go this long before that onset; one
+  // that would touch it only on its way up (its pad at its key top) has its key up by then
+  // (keyDownSec before).
   double legatoLiftSec = 0.012;
   double legatoGapMm = 2.0;  // ... where they would come closer than this
   // A thumb let go after a finger crossed over it (that finger's key at least passUnderMinMm

@@ -683,6 +683,24 @@ TEST(Motion, AFingerThatWouldTouchItsNeighbourOnTheWayUpLetsGoAsTheNeighbourPres
   EXPECT_GE(framesPressed(m, Hand::Right, 2, 67, 0.5), static_cast<int>(want));
 }
 
+// Menuet (piano-midi.de), 128.7 to 130.3 s, right hand, a run down with the thumb held under
+// it: the middle finger holds Eb5 into the index's D5. Both down they clear each other, but the
+// index, coming down onto D5 beside the black key, meets the middle finger still on it. The
+// middle finger lets go first, as a pianist lifts a finger out of the way.
+TEST(Motion, AFingerLetsGoBeforeItsNeighbourComesDownBesideIt) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {65, 0.670739, 1.057850, 3}, {69, 0.670739, 1.057850, 5}, {67, 1.113151, 1.891939, 1},
+      {79, 1.113151, 1.310093, 5}, {77, 1.310093, 1.407067, 4}, {75, 1.407067, 1.504042, 3},
+      {74, 1.504042, 1.601016, 2}, {72, 1.601016, 1.697991, 1}, {70, 1.697991, 1.794965, 4},
+      {69, 1.794965, 1.891939, 3}, {67, 1.891939, 2.891330, 2}});
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  // Eb5 is let go no more than legatoLiftSec and two frames early.
+  const double want = (1.504042 - 1.407067 - MotionConfig{}.legatoLiftSec) * m.fps - 2.0;
+  EXPECT_GE(framesPressed(m, Hand::Right, 3, 75, 0.5), static_cast<int>(want));
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
