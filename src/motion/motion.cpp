@@ -1227,8 +1227,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         };
         double lastT = on;
         glm::dvec3 last = wristAt(on);
-        // The last check is at the end of the hold (the hand often sets off in its last moments).
-        const double holdEnd = off - cfg.keyDownSec;
+        // The last check is at the end of the hold, the last moment the key is pressed (the hand
+        // often sets off in its last moments).
+        const double holdEnd = off - 0.5 * cfg.keyDownSec;
         // Checked every 10 ms, and as often as every 4 ms where the wrist moves fast (a hold
         // keyframe every holdMoveMm of wrist travel keeps the pad on its key in between).
         for (double step = on; reachedOn;) {

@@ -701,6 +701,24 @@ TEST(Motion, AFingerLetsGoBeforeItsNeighbourComesDownBesideIt) {
   EXPECT_GE(framesPressed(m, Hand::Right, 3, 75, 0.5), static_cast<int>(want));
 }
 
+// Bach, Prelude in C (BWV 846), the score MIDI file of the ASAP performances, 41.0 to 44.8 s,
+// left hand: the thumb holds C3 while the hand sets off for G#2 with the little finger. The last
+// moment the key is pressed is checked too, not only a key-down time before the release: the
+// hand moves 2 mm a millisecond there, and in those last moments the thumb, held, was turned
+// under the hand into the index finger.
+TEST(Motion, AHeldKeyIsCheckedToItsLastPressedMoment) {
+  const auto [m, r] = planNotes(Hand::Left, {
+      {41, 0.500, 1.498958, 5}, {53, 0.625, 1.498958, 1}, {42, 1.500, 2.498958, 4},
+      {48, 1.625, 2.498958, 1}, {42, 2.500, 3.498958, 4}, {48, 2.625, 3.498958, 1},
+      {44, 3.500, 4.498958, 5}, {53, 3.625, 4.498958, 1}});
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  // Both C3s are held to their ends, all but a frame or two of each (the key goes up at the
+  // release).
+  EXPECT_GE(framesPressed(m, Hand::Left, 1, 48, 0.5), static_cast<int>(2 * (3.498958 - 2.625) * m.fps) - 4);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
