@@ -485,7 +485,8 @@ double outsideKeyMm(const Keyboard& kb, const KeyGeometry& k, const glm::dvec3& 
 template <class Own>
 void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, HandPose& p,
                       const std::array<bool, kFingers>& pinned, const std::array<float, kFingers>& freedom,
-                      const Own& own, const HandGeometry* known = nullptr) {
+                      const Own& own, const HandGeometry* known = nullptr,
+                      std::array<bool, kFingers>* holdingOut = nullptr) {
   constexpr double kGapMm = 0.3, kAboveMm = 0.3, kUnderMarginMm = 0.5;
   const double highest = kb.config().blackHeightMm + kAboveMm;
   // Whether finger f's pad is below the top of a key it is not playing.
@@ -513,6 +514,7 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
   HandGeometry g = known ? *known : forwardKinematics(hand, side, p);
   std::array<bool, kFingers> holding = pinned;
   for (int f = 0; f < kFingers; ++f) holding[f] = holding[f] && !lowOnOther(g, f);
+  if (holdingOut) *holdingOut = holding;
   // Most frames have no trouble at all: each pair is measured once to tell.
   auto allClear = [&]() {
     for (int f = 0; f < kFingers; ++f) {
@@ -1391,7 +1393,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         pressesOwn = keyUnder(kb, pad.x, pad.y) == n.pitch && key.topZMm - pad.z >= 0.8 * key.travelMm;
       }
       if (pressesOwn) s.down.push_back({std::min(touchOn, on), off});
-      ownKeys[f].push_back({start, end, n.pitch});
+      // (From the touch at the latest: a stroke chained on from the same key struck again
+      // starts after that.)
+      ownKeys[f].push_back({std::min(start, std::min(touchOn, on)), std::max(end, off), n.pitch});
       chained = chainNext;
       if (!chained) {
         Keyframe k1;
@@ -1418,6 +1422,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     }
   }
 
+  for (std::vector<OwnKey>& v : ownKeys) {
+    std::stable_sort(v.begin(), v.end(), [](const OwnKey& a, const OwnKey& b) { return a.t0 < b.t0; });
+  }
   // --- frames ---
   const double blackFront = kb.config().blackFrontMm, blackHeight = kb.config().blackHeightMm;
   // Pad height gained per radian of knuckle extension, per finger: 60 % of the pad's horizontal
@@ -1619,7 +1626,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (int f = 0; f < kFingers; ++f) freeAt[fi][f] = static_cast<float>(freedom[f]);
       gapAt[fi] = fade;
       HandPose q = p;
-      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, &g);
+      std::array<bool, kFingers> holding{};
+      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, &g, &holding);
+      // A finger whose key is down but whose pad the hand has carried onto another key is not
+      // holding its key: its correction (lifting it off the other key) is not faded out as
+      // its own key's press would fade it.
+      for (int f = 0; f < kFingers; ++f) {
+        if (pinned[f] && !holding[f]) gapAt[fi][f] = 1e3f;
+      }
       Corr c{};
       if (correctionOf(hand, p, q, c)) corrs.push_back({fi, c});
       pinnedAt[fi] = pinned;

@@ -719,6 +719,34 @@ TEST(Motion, AHeldKeyIsCheckedToItsLastPressedMoment) {
   EXPECT_GE(framesPressed(m, Hand::Left, 1, 48, 0.5), static_cast<int>(2 * (3.498958 - 2.625) * m.fps) - 4);
 }
 
+// Clair de lune (piano-midi.de), 122.3 to 123.7 s, right hand: the little finger holds E6 while
+// the hand plays on under it and then sets off for G#6. Where the moving hand carries the pad
+// onto D6, the finger no longer holds its key there: it is lifted off D6 at once (before, the
+// lift was faded out as for a finger pressing its own key, and D6 went down for a frame).
+TEST(Motion, AHeldFingerCarriedOntoTheNextKeyIsLiftedOffIt) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {80, 0.583408, 0.824217, 3}, {76, 0.703812, 0.824217, 1}, {88, 0.824217, 1.559204, 5},
+      {76, 1.197816, 1.322349, 1}, {85, 1.322349, 1.559204, 4}, {80, 1.440776, 1.559204, 2},
+      {92, 1.559204, 2.301511, 2}});
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+}
+
+// A key struck twice at once (Chopin, op. 10 no. 3, the score MIDI file of the ASAP
+// performances, at 2.57 s: B1 as a note of no length and again as a long one), both with the
+// little finger: the second note's stroke, chained on from the first, still counts the key as
+// the finger's own from its touch, so its press is not taken for one on another key and lifted.
+TEST(Motion, AKeyStruckTwiceAtOnceIsPlayedByItsFinger) {
+  const auto [m, r] = planNotes(Hand::Left, {
+      {47, 0.642859, 1.067859, 1}, {35, 1.071431, 1.071431, 5}, {35, 1.071431, 2.782146, 5},
+      {47, 1.500002, 2.353574, 1}});
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  EXPECT_GE(framesPressed(m, Hand::Left, 5, 35, 0.5), static_cast<int>((2.782146 - 1.071431) * m.fps) - 2);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
