@@ -92,7 +92,8 @@ int runPlan(const PlanArgs& a) {
   const HandModel hand = loadHand(a.hand);
   const Keyboard keyboard = loadKeyboard(a.keyboard);
   const PlanOptions opt = loadPlanOptions(a.cost, a.costConfig);
-  const std::vector<int> shared = shareHands(lp, keyboard, hand);
+  const HandShare share = shareHands(lp, keyboard, hand);
+  const std::vector<int>& shared = share.taken;
 
   const auto t0 = Clock::now();
   PlanResult r = planFingering(lp.piece, keyboard, hand, opt);
@@ -129,6 +130,7 @@ int runPlan(const PlanArgs& a) {
     j["piece"] = lp.name;
     j["hands_from"] = lp.handMethod;
     j["taken_by_other_hand"] = shared;
+    j["rolled"] = share.rolled;
     j["cost_model"] = a.cost;
     j["hand_model"] = hand.name;
     auto handJson = [](const HandPlanStats& s) {
@@ -162,6 +164,20 @@ int runPlan(const PlanArgs& a) {
          << handName(n.hand) << " hand\n";
     }
     if (shared.size() > 10) os << "  ... and " << shared.size() - 10 << " more\n";
+  }
+  if (!share.rolled.empty()) {
+    os << "chords too wide to hold with a key inside: " << share.rolled.size()
+       << (share.rolled.size() == 1 ? " chord" : " chords") << " rolled from the bottom\n";
+    for (std::size_t k = 0; k < std::min<std::size_t>(share.rolled.size(), 10); ++k) {
+      const std::vector<int>& c = share.rolled[k];
+      const Note& first = lp.piece.notes[static_cast<std::size_t>(c.front())];
+      os << "  " << handName(first.hand) << " hand at " << num("%.3f", first.onsetSec) << " s:";
+      for (int i : c) os << " " << spellPitch(lp.piece.notes[static_cast<std::size_t>(i)].pitch);
+      os << " (notes";
+      for (int i : c) os << " " << i;
+      os << ")\n";
+    }
+    if (share.rolled.size() > 10) os << "  ... and " << share.rolled.size() - 10 << " more\n";
   }
   os << "\n";
   if (!a.noList) {

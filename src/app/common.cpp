@@ -93,9 +93,9 @@ LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool str
   return out;
 }
 
-std::vector<int> shareHands(LoadedPiece& piece, const Keyboard& keyboard, const HandModel& hand) {
+HandShare shareHands(LoadedPiece& piece, const Keyboard& keyboard, const HandModel& hand) {
   if (piece.kind == "pig") return {};
-  return shareWideChords(piece.piece, keyboard, hand);
+  return shareAndRoll(piece.piece, keyboard, hand);
 }
 
 // --- hand and keyboard -------------------------------------------------------------------------

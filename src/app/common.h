@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/result.h"
+#include "fingering/hand_share.h"
 #include "fingering/planner.h"
 #include "hand/hand_model.h"
 #include "keyboard/keyboard.h"
@@ -33,9 +34,9 @@ struct LoadedPiece {
 // embedded default piece. Throws InputError naming the file and the problem.
 LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool strict);
 
-// The other hand takes notes of chords wider than a hand (fingering/hand_share.h), except in a
-// PIG file, whose hands are a fingering's. Returns the notes moved.
-std::vector<int> shareHands(LoadedPiece& piece, const Keyboard& keyboard, const HandModel& hand);
+// The other hand takes notes of chords wider than a hand, and chords still too wide are rolled
+// (fingering/hand_share.h), except in a PIG file, whose hands and times are a fingering's.
+HandShare shareHands(LoadedPiece& piece, const Keyboard& keyboard, const HandModel& hand);
 
 // The config folder: $KENBAN_CONFIG_DIR, else the one beside the executable
 // (../share/kenban/config), else the source tree's config/.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace kenban {
@@ -52,6 +53,84 @@ std::vector<int> shareWideChords(Piece& piece, const Keyboard& keyboard, const H
     moved.push_back(n);
   }
   return moved;
+}
+
+std::vector<std::vector<int>> rollWideChords(Piece& piece, const Keyboard& keyboard, const HandModel& hand,
+                                             std::vector<int>* keep, const HandShareOptions& options,
+                                             std::vector<double>* writtenOnsetSec) {
+  std::vector<double> written(piece.notes.size());
+  for (std::size_t i = 0; i < written.size(); ++i) written[i] = piece.notes[i].onsetSec;
+  const double comfort = hand.spanComfortMm[0][4], most = hand.spanMaxMm[0][4];
+  const double beyond = comfort + options.rollBeyondShare * (most - comfort);
+  auto x = [&](int i) { return keyboard.key(piece.notes[i].pitch).lateralMm; };
+  std::vector<std::vector<int>> rolled;
+  for (Hand h : {Hand::Right, Hand::Left}) {
+    const std::vector<Chord> chords = groupChords(piece, h);
+    for (std::size_t c = 0; c < chords.size(); ++c) {
+      std::vector<int> ns;
+      bool fixed = false;
+      for (int i : chords[c].notes) {
+        if (!keyboard.contains(piece.notes[i].pitch)) continue;
+        if (!ns.empty() && piece.notes[ns.back()].pitch == piece.notes[i].pitch) continue;  // a doubled key
+        ns.push_back(i);
+        fixed = fixed || piece.notes[i].finger != 0;
+      }
+      if (fixed || ns.size() < 3 || x(ns.back()) - x(ns.front()) <= beyond) continue;
+      const double next = c + 1 < chords.size() ? chords[c + 1].onsetSec : std::numeric_limits<double>::infinity();
+      const double room = 0.5 * (next - chords[c].onsetSec);
+      bool any = false;
+      for (std::size_t k = 1; k < ns.size(); ++k) {
+        Note& n = piece.notes[ns[k]];
+        const double by = std::min({options.rollStepSec * static_cast<double>(k), 0.5 * (n.offsetSec - n.onsetSec), room});
+        if (by <= 0.0) continue;
+        // (Other notes of the same key struck with it go too.)
+        for (int i : chords[c].notes) {
+          if (piece.notes[i].pitch == n.pitch && i != ns[k]) {
+            piece.notes[i].onsetSec = chords[c].onsetSec + by;
+          }
+        }
+        n.onsetSec = chords[c].onsetSec + by;
+        any = true;
+      }
+      if (any) rolled.push_back(ns);
+    }
+  }
+  if (rolled.empty()) return rolled;
+  // Sorted again, the indices following their notes.
+  std::vector<int> order(piece.notes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const Note& na = piece.notes[static_cast<std::size_t>(a)];
+    const Note& nb = piece.notes[static_cast<std::size_t>(b)];
+    if (na.onsetSec != nb.onsetSec) return na.onsetSec < nb.onsetSec;
+    return na.pitch < nb.pitch;
+  });
+  std::vector<int> where(order.size());
+  std::vector<Note> sorted;
+  sorted.reserve(order.size());
+  if (writtenOnsetSec) writtenOnsetSec->clear();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    where[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+    sorted.push_back(piece.notes[static_cast<std::size_t>(order[k])]);
+    if (writtenOnsetSec) writtenOnsetSec->push_back(written[static_cast<std::size_t>(order[k])]);
+  }
+  piece.notes = std::move(sorted);
+  for (std::vector<int>& c : rolled) {
+    for (int& i : c) i = where[static_cast<std::size_t>(i)];
+  }
+  std::sort(rolled.begin(), rolled.end());
+  if (keep) {
+    for (int& i : *keep) i = where[static_cast<std::size_t>(i)];
+  }
+  return rolled;
+}
+
+HandShare shareAndRoll(Piece& piece, const Keyboard& keyboard, const HandModel& hand,
+                       const HandShareOptions& options) {
+  HandShare out;
+  out.taken = shareWideChords(piece, keyboard, hand, options);
+  out.rolled = rollWideChords(piece, keyboard, hand, &out.taken, options, &out.writtenOnsetSec);
+  return out;
 }
 
 }  // namespace kenban

@@ -25,10 +25,42 @@ namespace kenban {
 
 struct HandShareOptions {
   double nearSec = 0.5;  // the other hand's notes struck this close in time count
+  // Rolling (rollWideChords): chords spanning more than the comfortable span plus this share of
+  // the way to the maximum; each note struck rollStepSec after the one below it.
+  double rollBeyondShare = 0.75;
+  double rollStepSec = 0.035;
 };
 
 // Moves such notes to the other hand (Note::hand) and returns their indices, in onset order.
 std::vector<int> shareWideChords(Piece& piece, const Keyboard& keyboard, const HandModel& hand,
                                  const HandShareOptions& options = {});
+
+// Rolling what no hand takes: a chord of three keys or more that still spans nearly the hand's
+// whole stretch (more than the comfortable thumb-little span plus rollBeyondShare of the way to
+// the maximum) is rolled from the bottom, as a teacher marks an arpeggio sign over a tenth with
+// a note inside for a hand that cannot hold it: each key is struck rollStepSec after the one
+// below it (at most half its length late, and before the hand's next chord), and held to its
+// written end. A hand at full stretch has no finger to spare for the keys between; rolled, it
+// strikes the bass and moves on to the top. Not where a note of the chord has a fixed finger.
+// The piece is sorted again (onset, then pitch), and the indices in `keep` follow their notes;
+// `writtenOnsetSec` (where given, and where a chord was rolled) gets each note's onset as
+// written, in the new order. Returns the chords rolled (each its keys' notes, bottom first), in
+// onset order.
+std::vector<std::vector<int>> rollWideChords(Piece& piece, const Keyboard& keyboard, const HandModel& hand,
+                                             std::vector<int>* keep = nullptr,
+                                             const HandShareOptions& options = {},
+                                             std::vector<double>* writtenOnsetSec = nullptr);
+
+// Both, as the plan and the session use them: chords shared out, then those still too wide
+// rolled. The indices are those of the piece as it ends up.
+struct HandShare {
+  std::vector<int> taken;   // notes the other hand takes
+  std::vector<std::vector<int>> rolled;  // chords rolled, each bottom first
+  // Each note's onset as written (what a player is judged against), where a chord was rolled;
+  // else empty.
+  std::vector<double> writtenOnsetSec;
+};
+HandShare shareAndRoll(Piece& piece, const Keyboard& keyboard, const HandModel& hand,
+                       const HandShareOptions& options = {});
 
 }  // namespace kenban

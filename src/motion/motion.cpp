@@ -1241,7 +1241,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           const double t = std::min(step, holdEnd);
           const bool endCheck = t >= holdEnd - 1e-9;
           const glm::dvec3 now = wristAt(t);
-          if (!endCheck && t - lastT < cfg.holdStepSec && glm::length(now - last) < cfg.holdMoveMm) continue;
+          // (Twice as often just after the strike, within twice minPressSec, where the key is
+          // to be fully down: the pad sags between keyframes as the wrist moves on.)
+          const double moveMm = t < on + 2 * minPress ? 0.5 * cfg.holdMoveMm : cfg.holdMoveMm;
+          if (!endCheck && t - lastT < cfg.holdStepSec && glm::length(now - last) < moveMm) continue;
           if (endCheck && t - lastT < 0.002) break;
           const glm::dvec3 cur = holdAt.back().second;
           const HandPose pt = poseAt(w, t, hand);

@@ -86,9 +86,18 @@ Session::Session(std::optional<Piece> piece, SessionSettings settings, const Key
   freePlay_ = !piece || piece->notes.empty() || settings_.follow.mode == FollowMode::FreePlay;
   if (freePlay_) settings_.follow.mode = FollowMode::FreePlay;
   if (!freePlay_) piece_ = std::move(*piece);
-  // The other hand takes a note of a chord wider than a hand, where it can (fingering/hand_share.h).
-  if (!freePlay_) shareWideChords(piece_, keyboard_, hand_);
-  follower_ = std::make_unique<follow::Follower>(piece_, settings_.follow);
+  // The other hand takes a note of a chord wider than a hand, where it can, and chords still too
+  // wide are rolled (fingering/hand_share.h). The player is judged against the piece as
+  // written: a rolled chord is the plan's way for this hand, and one struck at once is played
+  // as written.
+  if (freePlay_) {
+    follower_ = std::make_unique<follow::Follower>(piece_, settings_.follow);
+  } else {
+    const HandShare share = shareAndRoll(piece_, keyboard_, hand_);
+    Piece written = piece_;
+    for (std::size_t i = 0; i < share.writtenOnsetSec.size(); ++i) written.notes[i].onsetSec = share.writtenOnsetSec[i];
+    follower_ = std::make_unique<follow::Follower>(written, settings_.follow);
+  }
   right_ = std::make_unique<HandPlan>();
   left_ = std::make_unique<HandPlan>();
   right_->hand = Hand::Right;

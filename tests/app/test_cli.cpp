@@ -166,7 +166,8 @@ TEST(Cli, PlanReadsRealMidiFilesWithHandsFromTracks) {
 
 // prelude.mid's left-hand tenths: where the right hand is free beside them (F2-C3-A3 under the
 // right hand's C4+G4 at 5.254 s), it takes the top note, and the plan says so; where it plays far
-// above (C5+E6 over A3-E4-C5 at 52.799 s), the left hand keeps it. A PIG file keeps its hands.
+// above (C5+E6 over A3-E4-C5 at 52.799 s), the left hand keeps it and rolls the chord from the
+// bottom, 35 ms a key. A PIG file keeps its hands and times.
 TEST(Cli, PlanGivesTheOtherHandTheTopOfATenthItCanTake) {
   KENBAN_REQUIRE_CORPUS(corpus);
   const auto in = corpus / "scores" / "piano-midi.de" / "prelude.mid";
@@ -187,15 +188,28 @@ TEST(Cli, PlanGivesTheOtherHandTheTopOfATenthItCanTake) {
   };
   EXPECT_EQ(handAt(57, 5.254), Hand::Right);  // A3
   EXPECT_EQ(handAt(48, 5.254), Hand::Left);   // C3
-  EXPECT_EQ(handAt(72, 52.799), Hand::Left);  // C5 under the right hand's C5+E6
+  EXPECT_EQ(handAt(57, 52.799), Hand::Left);  // A3, then E4 and C5 rolled, under the right hand's C5+E6
+  EXPECT_EQ(handAt(64, 52.834), Hand::Left);
+  EXPECT_EQ(handAt(72, 52.869), Hand::Left);
+  EXPECT_EQ(handAt(72, 52.799), Hand::Unknown);
   EXPECT_GE(taken.size(), 5u);
   EXPECT_LE(taken.size(), 20u);
+  // The rolled chords, each bottom first, among them A3-E4-C5.
+  bool found = false;
+  for (const auto& c : j["rolled"]) {
+    std::vector<int> pitches;
+    for (int i : c) pitches.push_back(planned->notes.at(static_cast<std::size_t>(i)).pitch);
+    found = found || pitches == std::vector<int>{57, 64, 72};
+  }
+  EXPECT_TRUE(found) << j["rolled"].dump();
   CliRun text = run("plan " + in.string() + " --no-list");
   EXPECT_NE(text.out.find("notes taken by the other hand"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("left hand at 52.799 s: A3 E4 C5"), std::string::npos) << text.out;
   // The same notes as a PIG file (hands given) stay where the file puts them.
   CliRun again = run("plan " + pig.string() + " --no-list --json");
   ASSERT_EQ(again.status, 0) << again.out;
   EXPECT_TRUE(nlohmann::json::parse(again.out)["taken_by_other_hand"].empty());
+  EXPECT_TRUE(nlohmann::json::parse(again.out)["rolled"].empty());
   std::filesystem::remove_all(dir);
 }
 

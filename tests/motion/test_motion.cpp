@@ -747,6 +747,21 @@ TEST(Motion, AKeyStruckTwiceAtOnceIsPlayedByItsFinger) {
   EXPECT_GE(framesPressed(m, Hand::Left, 5, 35, 0.5), static_cast<int>((2.782146 - 1.071431) * m.fps) - 2);
 }
 
+// prelude.mid, 139.5 to 141.5 s, left hand: F3-C4-Eb4-A4 rolled from the bottom (a tenth with
+// keys inside), so the hand sets off for C4 just after the little finger strikes F3. Between
+// hold keyframes the pad sags as the wrist moves; just after the strike they come twice as
+// often, so that F3 is still pressed as far as a strike counts in the next frame.
+TEST(Motion, AKeyIsFullyDownJustAfterItsStrikeAsTheHandMovesOn) {
+  const auto [m, r] = planNotes(Hand::Left, {
+      {55, 0.916245, 1.592306, 5}, {60, 0.916245, 1.592306, 3}, {63, 0.916245, 1.592306, 2},
+      {67, 0.916245, 1.592306, 1}, {53, 1.592306, 2.268411, 5}, {60, 1.627306, 2.268411, 3},
+      {63, 1.662306, 2.268411, 2}, {69, 1.697306, 2.268411, 1}, {55, 2.268411, 2.935078, 5},
+      {60, 2.268411, 2.935078, 3}, {63, 2.268411, 2.935078, 2}, {67, 2.268411, 2.935078, 1}});
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on

@@ -256,9 +256,10 @@ TEST(SessionCorpus, AnUnboundedWindowCommitsTheOfflinePlan) {
     if (!fs::exists(corpus / c.dir)) GTEST_SKIP() << "missing " << (corpus / c.dir);
     const Piece score = readPiece(corpus / c.dir / "midi_score.mid");
     const Piece perf = readPiece(corpus / c.dir / (c.performance + ".mid"));
-    // The offline plan of the piece as the session plays it: chords wider than a hand shared out.
+    // The offline plan of the piece as the session plays it: chords wider than a hand shared out
+    // or rolled.
     Piece shared = score;
-    shareWideChords(shared, Keyboard(), defaultHandModel());
+    shareAndRoll(shared, Keyboard(), defaultHandModel());
     const PlanResult offline = planFingering(shared, Keyboard(), defaultHandModel());
     const auto agreement = [&](const Played& p, int& compared) {
       int same = 0;
@@ -411,6 +412,63 @@ TEST(SessionFreePlay, TheMotionOfWhatWasPlayedIsBuilt) {
     }
   }
   EXPECT_EQ(leftChords, 4);
+}
+
+// --- rolled chords -------------------------------------------------------------------------------
+// Left-hand tenths with a note inside (A3-E4-C5 under the right hand's E5+E6, as in prelude.mid),
+// which the medium hand rolls and the right hand cannot take: the session's piece (what the hands
+// on screen play) has them rolled, 35 ms a key, and the player is judged against them as written:
+// struck at once they are on time, and rolled as shown they are played right too.
+TEST(SessionRolled, ARolledChordIsShownRolledAndJudgedAsWritten) {
+  Piece score;
+  for (int k = 0; k < 4; ++k) {
+    for (int pitch : {57, 64, 72, 76, 88}) {
+      Note n;
+      n.onsetSec = 0.5 + k;
+      n.offsetSec = 1.3 + k;
+      n.pitch = pitch;
+      n.hand = pitch < 76 ? Hand::Left : Hand::Right;
+      score.notes.push_back(n);
+    }
+  }
+  SessionSettings settings;
+  settings.planMotion = false;
+  for (const double step : {0.0, 0.035}) {
+    Session s(score, settings, Keyboard(), defaultHandModel());
+    ASSERT_EQ(s.piece().notes.size(), 20u);
+    for (int k = 0; k < 4; ++k) {  // shown rolled: A3 (with E5+E6), then E4, then C5
+      const std::vector<Note>& n = s.piece().notes;
+      EXPECT_EQ(n[5 * k].pitch, 57);
+      EXPECT_EQ(n[5 * k + 3].pitch, 64);
+      EXPECT_EQ(n[5 * k + 4].pitch, 72);
+      EXPECT_EQ(n[5 * k + 4].hand, Hand::Left);
+      EXPECT_NEAR(n[5 * k + 3].onsetSec, 0.535 + k, 1e-9);
+      EXPECT_NEAR(n[5 * k + 4].onsetSec, 0.57 + k, 1e-9);
+    }
+    s.start(ns(0.0));
+    for (int k = 0; k < 4; ++k) {
+      int j = 0;
+      for (int pitch : {57, 76, 88}) s.feed(input({0.5 + k, true, pitch, 70}));
+      for (int pitch : {64, 72}) s.feed(input({0.5 + k + step * ++j, true, pitch, 70}));
+      for (int pitch : {57, 64, 72, 76, 88}) s.feed(input({1.3 + k, false, pitch, 0}));
+    }
+    const SessionSnapshot snap = s.snapshot(ns(5.0));
+    EXPECT_EQ(snap.overall.counts.pitchCorrect(), 20) << "step " << step;
+    EXPECT_EQ(snap.overall.counts.wrongPitch + snap.overall.counts.missed + snap.overall.counts.extra, 0);
+    // Timing against the written onsets: struck at once, nothing is early; rolled, the keys
+    // struck late are as late as the roll.
+    s.finish(ns(5.0));
+    double worstMs = 0.0;
+    for (const NoteReport& r : s.takeReports()) {
+      if (r.timed) worstMs = std::max(worstMs, std::fabs(r.errorMs));
+    }
+    if (step == 0.0) {
+      EXPECT_EQ(snap.overall.counts.correct, 20) << "struck at once, as written: on time";
+      EXPECT_LT(worstMs, 5.0);
+    } else {
+      EXPECT_GT(worstMs, 50.0);
+    }
+  }
 }
 
 // --- re-anchoring --------------------------------------------------------------------------------
