@@ -176,6 +176,7 @@ void appendStates(const LineChord& chord, const HandModel& hand, const SpeedCost
       for (int j = i + 1; j < n && ok; ++j) {
         const double span = chord.notes[j].uMm - ln.uMm;
         if (span > hand.spanMaxMm[f - 1][s.fingers[j] - 1]) ok = false;
+        if (span < hand.chordMinSpanMm[f - 1][s.fingers[j] - 1]) ok = false;
         const double comfort = hand.spanComfortMm[f - 1][s.fingers[j] - 1];
         if (span > comfort) c += cfg.chordStretchWeight * (span - comfort) / kSemitoneMm;
       }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "config/toml_util.h"
+#include "hand/kinematics.h"
 
 namespace kenban {
 
@@ -135,9 +136,26 @@ HandModel makeAdultMedium() {
 
 }  // namespace
 
+HandModel withChordMinSpans(HandModel m) {
+  HandPose p;
+  p.jointDeg = m.refPostureDeg;
+  const HandGeometry g = forwardKinematics(m, Hand::Right, p);
+  for (int a = 0; a < kFingers; ++a) {
+    for (int b = 0; b < kFingers; ++b) {
+      double w = 0.0;
+      if (a >= 1 && b >= a + 2) {
+        w = g.fingers[a].radiusMm[1] + g.fingers[b].radiusMm[1];
+        for (int k = a + 1; k < b; ++k) w += 2.0 * g.fingers[k].radiusMm[1];
+      }
+      m.chordMinSpanMm[a][b] = w;
+    }
+  }
+  return m;
+}
+
 const HandModel& defaultHandModel() {
   static const HandModel kModel = [] {
-    HandModel m = makeAdultMedium();
+    HandModel m = withChordMinSpans(makeAdultMedium());
     assert(!checkHandModel(m) && "the built-in hand model breaks its own rules");
     return m;
   }();
@@ -400,7 +418,7 @@ Result<HandModel> parseHandModel(std::string_view text, const std::string& name)
     at->fail(p->key, std::move(p->message), p->index);
     return reader.error();
   }
-  return m;
+  return withChordMinSpans(std::move(m));
 }
 
 Result<HandModel> loadHandModel(const std::filesystem::path& path) {

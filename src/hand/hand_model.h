@@ -56,6 +56,12 @@ struct HandModel {
   // maximum. Entries with a >= b are unused. A fingering never breaks a hard limit.
   std::array<std::array<double, kFingers>, kFingers> spanComfortMm{};
   std::array<std::array<double, kFingers>, kFingers> spanMaxMm{};
+  // Within a chord, the least distance between the pads of fingers a < b that have fingers
+  // between them (not the thumb): those fingers lie side by side between the two, so the pads
+  // are at least their widths apart, at the middle phalanx (capsule radii of the kinematics:
+  // half of a and of b, all of each finger between). 0 for neighbours and pairs with the thumb.
+  // Derived, not read from the file (withChordMinSpans).
+  std::array<std::array<double, kFingers>, kFingers> chordMinSpanMm{};
 
   // The seed's non-striking finger formula: natural spread-out (theta max) and drawn-in (theta min)
   // postures, and b_kj in [0, 1]: how much finger k's joint j follows the striking fingers.
@@ -71,6 +77,9 @@ Result<HandModel> loadHandModel(const std::filesystem::path& path);
 
 // The built-in default (adult medium), identical to config/hands/adult-medium.toml.
 const HandModel& defaultHandModel();
+
+// `m` with chordMinSpanMm filled in from its kinematics (the parser and the default do this).
+HandModel withChordMinSpans(HandModel m);
 
 // Segment lengths from the hand length by the Buchholz, Armstrong & Goldstein (1992) fractions
 // (metacarpal, proximal, middle, distal; the thumb's middle entry is 0). The loader's default.

@@ -181,10 +181,10 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               "collisions %ld (thumb-under contacts %ld), accidental %ld, peak hand speed %.2f m/s\n",
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
-  // Guards against losing ground on the whole corpus (the figures of this version: 99.97 %,
-  // 56 colliding finger pairs x frames, 19 accidental presses, out of about 410,000 frames;
-  // peak hand speed 7.6 m/s).
-  EXPECT_GE(100.0 * accurate / std::max(1L, notes), 99.95);
+  // Every note is struck: key-press accuracy 100 %. Guards against losing ground on the rest
+  // (the figures of this version: 56 colliding finger pairs x frames, 19 accidental presses,
+  // out of about 410,000 frames; peak hand speed 8.1 m/s).
+  EXPECT_EQ(accurate, notes);
   EXPECT_LE(collisions, 70);
   EXPECT_LE(accidental, 30);
   EXPECT_LE(peak, 12.0);

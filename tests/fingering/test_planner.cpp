@@ -312,9 +312,53 @@ TEST(Planner, NoChordStateBreaksAHardSpanLimit) {
           ASSERT_LT(s.fingers[a], s.fingers[b]);
           ASSERT_LE(chords[0].notes[b].uMm - chords[0].notes[a].uMm,
                     hand.spanMaxMm[s.fingers[a] - 1][s.fingers[b] - 1] + 1e-9);
+          // ... nor leaves the fingers between two of its fingers too little room.
+          ASSERT_GE(chords[0].notes[b].uMm - chords[0].notes[a].uMm,
+                    hand.chordMinSpanMm[s.fingers[a] - 1][s.fingers[b] - 1] - 1e-9);
         }
       }
     }
+  }
+}
+
+// Chords whose close keys the plan gave to fingers with another between them, which no hand
+// fits between them (the middle finger folded under between 4 and 2 on a whole tone): Chopin's
+// op. 10 no. 3 (the score MIDI file of the ASAP performances, 51.8 s), the left hand's
+// C#3-E3-F#3-Bb3 after G#3, struck twice, was 5-4-2-1 and then 5-3-2-1; the menuet's Eb3-F#3-Ab3
+// was 5-4-2. Both now take the middle finger, as a teacher writes them.
+TEST(Planner, ChordFingersLeaveTheFingersBetweenThemRoom) {
+  const Keyboard kb;
+  {
+    Piece p;
+    auto add = [&](int pitch, double on, double off) {
+      Note n;
+      n.pitch = pitch;
+      n.onsetSec = on;
+      n.offsetSec = off;
+      n.hand = Hand::Left;
+      p.notes.push_back(n);
+    };
+    add(56, 0.0, 0.39);
+    for (double on : {0.394, 0.789}) {
+      for (int pitch : {49, 52, 54, 58}) add(pitch, on, on + 0.39);
+    }
+    const PlanResult r = planFingering(p, kb, defaultHandModel());
+    EXPECT_EQ((std::vector<int>(r.finger.begin() + 1, r.finger.begin() + 5)), (std::vector<int>{5, 3, 2, 1}));
+    EXPECT_EQ((std::vector<int>(r.finger.begin() + 5, r.finger.end())), (std::vector<int>{5, 3, 2, 1}));
+  }
+  {
+    Piece p;
+    for (int pitch : {51, 54, 56}) {
+      Note n;
+      n.pitch = pitch;
+      n.onsetSec = 0.0;
+      n.offsetSec = 0.4;
+      n.hand = Hand::Left;
+      p.notes.push_back(n);
+    }
+    const PlanResult r = planFingering(p, kb, defaultHandModel());
+    // Not 5-4-2: the ring finger on F#3 a whole tone from the index's Ab3.
+    EXPECT_FALSE(r.finger[1] == 4 && r.finger[2] == 2) << r.finger[0] << r.finger[1] << r.finger[2];
   }
 }
 

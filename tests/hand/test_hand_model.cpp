@@ -474,5 +474,29 @@ TEST(HandLoader, MissingFileNamesThePath) {
   EXPECT_NE(m.error().message.find("no such file"), std::string::npos);
 }
 
+// The least distance within a chord between two fingers with others between them: the widths of
+// the fingers between, at the middle phalanx, and half of each of the two (medium hand: radii 8,
+// 8, 8 and 7 mm for fingers 2-5). None for neighbours or with the thumb; a smaller hand's is less.
+TEST(HandModel, ChordFingersWithOthersBetweenThemNeedTheirRoom) {
+  const HandModel& m = defaultHandModel();
+  EXPECT_NEAR(m.chordMinSpanMm[1][3], 8.0 + 16.0 + 8.0, 0.2);          // index-ring
+  EXPECT_NEAR(m.chordMinSpanMm[1][4], 8.0 + 16.0 + 16.0 + 7.0, 0.2);   // index-little
+  EXPECT_NEAR(m.chordMinSpanMm[2][4], 8.0 + 16.0 + 7.0, 0.2);          // middle-little
+  for (int a = 0; a < kFingers; ++a) {
+    EXPECT_EQ(m.chordMinSpanMm[0][a], 0.0);
+    if (a + 1 < kFingers) {
+      EXPECT_EQ(m.chordMinSpanMm[a][a + 1], 0.0);
+    }
+  }
+  const auto child = loadHandModel(handFile("child-8"));
+  ASSERT_TRUE(child) << child.error().toString();
+  EXPECT_LT(child->chordMinSpanMm[1][4], m.chordMinSpanMm[1][4] - 5.0);
+  EXPECT_GT(child->chordMinSpanMm[1][4], 30.0);
+  // The shipped file gives the same as the built-in default.
+  const auto medium = loadHandModel(handFile("adult-medium"));
+  ASSERT_TRUE(medium) << medium.error().toString();
+  EXPECT_EQ(medium->chordMinSpanMm, m.chordMinSpanMm);
+}
+
 }  // namespace
 }  // namespace kenban
