@@ -1254,6 +1254,25 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           for (int j = 0; j < kJoints; ++j) kf.offset[j] = ik.jointDeg[j] - pt.jointDeg[f][j];
           HandPose held = pt;
           held.jointDeg[f] = ik.jointDeg;
+          // A thumb lets its key go where the hand sets off across the keys faster than
+          // thumbLetGoMps (after its first moments): the hand is on its way elsewhere, and the
+          // thumb held on would be dragged under the hand or out through the index finger.
+          // The moment is found to a millisecond.
+          const double flying = 1000.0 * cfg.thumbLetGoMps;
+          if (f == 0 && t > on + 2 * minPress && std::abs(w.x.slope(t)) > flying) {
+            double lo = lastT, hi = t;
+            while (hi - lo > 0.001) {
+              const double mid = 0.5 * (lo + hi);
+              (std::abs(w.x.slope(mid)) > flying ? hi : lo) = mid;
+            }
+            const double letGoAt = std::max(on + minPress, lo);
+            if (letGoAt < off) {
+              off = letGoAt;
+              letGoEarly = true;
+              ++out.heldReleasedEarly;
+            }
+            break;
+          }
           if (ik.reached && leavesRoom(hand, side, held, f)) {
             holdKeys.push_back(kf);
             lastT = t;

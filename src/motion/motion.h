@@ -107,6 +107,9 @@ struct MotionConfig {
   // A held key may be kept down this shallow (a share of its travel; the check counts a key as
   // down from half its travel) where the hand has moved on.
   double holdPressFraction = 0.65;
+  // A thumb holding its key lets it go where the hand moves across the keys faster than this
+  // (laterally, m/s; not in the first 2 minPressSec): the hand is on its way elsewhere.
+  double thumbLetGoMps = 2.0;
   // A key let go early, where the hand moves on, is left quickly: the pad is over its key top
   // this soon after the release (else 30 ms), before the hand carries it across the next keys.
   double letGoLiftSec = 0.015;

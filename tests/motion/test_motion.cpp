@@ -762,6 +762,26 @@ TEST(Motion, AKeyIsFullyDownJustAfterItsStrikeAsTheHandMovesOn) {
   EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
 }
 
+// Mozart, K. 331, third movement (the score MIDI file of the ASAP performances, 127.0 to 128.3 s),
+// right hand: octaves with the thumb, the last A4+A5 held until the hand sets off an octave
+// down for B4 with the little finger. Held on while the hand flies, the thumb was dragged under
+// it into the index finger and over D4 below its top; it lets go as the hand sets off faster
+// than thumbLetGoMps, and keeps its key until then.
+TEST(Motion, AThumbLetsGoAsTheHandFliesOff) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {68, 0.525, 0.773958, 1}, {80, 0.525, 0.773958, 4}, {64, 0.775, 1.023958, 1},
+      {76, 0.775, 1.023958, 4}, {69, 1.025, 1.523958, 1}, {81, 1.025, 1.523958, 5},
+      {71, 1.525, 1.648958, 5}, {69, 1.650, 1.773958, 4}, {68, 1.775, 1.898958, 3}});
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  EXPECT_GE(m.heldReleasedEarly, 1);
+  // A4 is held most of its half second, until the hand sets off.
+  const int a4 = framesPressed(m, Hand::Right, 1, 69, 0.5);
+  EXPECT_GE(a4, static_cast<int>(0.35 * m.fps));
+  EXPECT_LT(a4, static_cast<int>(0.49 * m.fps));
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
