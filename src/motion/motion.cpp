@@ -1229,6 +1229,15 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         };
         double lastT = on;
         glm::dvec3 last = wristAt(on);
+        // The key let go at time `at` (not before minPressSec after the strike).
+        auto letGo = [&](double at) {
+          const double letGoAt = std::max(on + minPress, at);
+          if (letGoAt < off) {
+            off = letGoAt;
+            letGoEarly = true;
+            ++out.heldReleasedEarly;
+          }
+        };
         // The last check is at the end of the hold, the last moment the key is pressed (the hand
         // often sets off in its last moments).
         const double holdEnd = off - 0.5 * cfg.keyDownSec;
@@ -1265,12 +1274,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
               const double mid = 0.5 * (lo + hi);
               (std::abs(w.x.slope(mid)) > flying ? hi : lo) = mid;
             }
-            const double letGoAt = std::max(on + minPress, lo);
-            if (letGoAt < off) {
-              off = letGoAt;
-              letGoEarly = true;
-              ++out.heldReleasedEarly;
-            }
+            letGo(lo);
             break;
           }
           if (ik.reached && leavesRoom(hand, side, held, f)) {
@@ -1305,12 +1309,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             last = wristAt(hi);
             continue;
           }
-          const double letGoAt = std::max(on + minPress, lo);
-          if (letGoAt < off) {
-            off = letGoAt;
-            letGoEarly = true;
-            ++out.heldReleasedEarly;
-          }
+          letGo(lo);
           break;
         }
       }

@@ -488,6 +488,13 @@ Fingered planNotes(Hand hand, const std::vector<std::array<double, 4>>& notes) {
   return planFingered(p, fingers);
 }
 
+// Every note struck, no two fingers touching, no pad below the top of a key it is not playing.
+void expectPlayedCleanly(const MotionCheckReport& r) {
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
+  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+}
+
 // A dyad held long (ring on F5, little finger on Ab5, the little finger stretched onto the black
 // key's front) keeps both keys down to its release: the wrist stays near where it struck instead
 // of drifting toward the next notes' depth, which would pull the little finger off its key.
@@ -675,9 +682,7 @@ TEST(Motion, AFingerThatWouldTouchItsNeighbourOnTheWayUpLetsGoAsTheNeighbourPres
   const auto [m, r] = planNotes(Hand::Right, {
       {63, 0.50, 0.75, 3}, {65, 0.75, 1.00, 1}, {67, 1.00, 1.25, 2}, {68, 1.25, 1.50, 3},
       {70, 1.50, 1.75, 4}, {72, 1.75, 2.00, 1}, {74, 2.00, 2.25, 2}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
   // G4 stays down until just before Ab4 goes down: no earlier than keyDownSec and a frame.
   const double want = (1.25 - 1.00 - MotionConfig{}.keyDownSec) * m.fps - 1.0;
   EXPECT_GE(framesPressed(m, Hand::Right, 2, 67, 0.5), static_cast<int>(want));
@@ -693,9 +698,7 @@ TEST(Motion, AFingerLetsGoBeforeItsNeighbourComesDownBesideIt) {
       {79, 1.113151, 1.310093, 5}, {77, 1.310093, 1.407067, 4}, {75, 1.407067, 1.504042, 3},
       {74, 1.504042, 1.601016, 2}, {72, 1.601016, 1.697991, 1}, {70, 1.697991, 1.794965, 4},
       {69, 1.794965, 1.891939, 3}, {67, 1.891939, 2.891330, 2}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
   // Eb5 is let go no more than legatoLiftSec and two frames early.
   const double want = (1.504042 - 1.407067 - MotionConfig{}.legatoLiftSec) * m.fps - 2.0;
   EXPECT_GE(framesPressed(m, Hand::Right, 3, 75, 0.5), static_cast<int>(want));
@@ -711,9 +714,7 @@ TEST(Motion, AHeldKeyIsCheckedToItsLastPressedMoment) {
       {41, 0.500, 1.498958, 5}, {53, 0.625, 1.498958, 1}, {42, 1.500, 2.498958, 4},
       {48, 1.625, 2.498958, 1}, {42, 2.500, 3.498958, 4}, {48, 2.625, 3.498958, 1},
       {44, 3.500, 4.498958, 5}, {53, 3.625, 4.498958, 1}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
   // Both C3s are held to their ends, all but a frame or two of each (the key goes up at the
   // release).
   EXPECT_GE(framesPressed(m, Hand::Left, 1, 48, 0.5), static_cast<int>(2 * (3.498958 - 2.625) * m.fps) - 4);
@@ -728,9 +729,7 @@ TEST(Motion, AHeldFingerCarriedOntoTheNextKeyIsLiftedOffIt) {
       {80, 0.583408, 0.824217, 3}, {76, 0.703812, 0.824217, 1}, {88, 0.824217, 1.559204, 5},
       {76, 1.197816, 1.322349, 1}, {85, 1.322349, 1.559204, 4}, {80, 1.440776, 1.559204, 2},
       {92, 1.559204, 2.301511, 2}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
 }
 
 // A key struck twice at once (Chopin, op. 10 no. 3, the score MIDI file of the ASAP
@@ -741,9 +740,7 @@ TEST(Motion, AKeyStruckTwiceAtOnceIsPlayedByItsFinger) {
   const auto [m, r] = planNotes(Hand::Left, {
       {47, 0.642859, 1.067859, 1}, {35, 1.071431, 1.071431, 5}, {35, 1.071431, 2.782146, 5},
       {47, 1.500002, 2.353574, 1}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
   EXPECT_GE(framesPressed(m, Hand::Left, 5, 35, 0.5), static_cast<int>((2.782146 - 1.071431) * m.fps) - 2);
 }
 
@@ -757,9 +754,7 @@ TEST(Motion, AKeyIsFullyDownJustAfterItsStrikeAsTheHandMovesOn) {
       {67, 0.916245, 1.592306, 1}, {53, 1.592306, 2.268411, 5}, {60, 1.627306, 2.268411, 3},
       {63, 1.662306, 2.268411, 2}, {69, 1.697306, 2.268411, 1}, {55, 2.268411, 2.935078, 5},
       {60, 2.268411, 2.935078, 3}, {63, 2.268411, 2.935078, 2}, {67, 2.268411, 2.935078, 1}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
 }
 
 // Mozart, K. 331, third movement (the score MIDI file of the ASAP performances, 127.0 to 128.3 s),
@@ -772,9 +767,7 @@ TEST(Motion, AThumbLetsGoAsTheHandFliesOff) {
       {68, 0.525, 0.773958, 1}, {80, 0.525, 0.773958, 4}, {64, 0.775, 1.023958, 1},
       {76, 0.775, 1.023958, 4}, {69, 1.025, 1.523958, 1}, {81, 1.025, 1.523958, 5},
       {71, 1.525, 1.648958, 5}, {69, 1.650, 1.773958, 4}, {68, 1.775, 1.898958, 3}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
   EXPECT_GE(m.heldReleasedEarly, 1);
   // A4 is held most of its half second, until the hand sets off.
   const int a4 = framesPressed(m, Hand::Right, 1, 69, 0.5);
@@ -793,9 +786,7 @@ TEST(Motion, AThumbTheHandMovesOnFromLetsGoBeforeItIsTurnedUnderTheHand) {
       {85, 1.750, 1.874, 4}, {83, 1.875, 1.999, 2}, {81, 2.000, 2.124, 1}, {83, 2.125, 2.249, 2},
       {81, 2.250, 2.374, 1}, {80, 2.375, 2.499, 4}, {78, 2.500, 2.624, 3}, {81, 2.625, 2.749, 5},
       {80, 2.750, 2.874, 4}, {78, 2.875, 2.999, 3}, {77, 3.000, 3.124, 2}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
   // While the thumb keeps a key down, its pad is never beyond the middle finger's knuckle.
   const Keyboard kb;
   const HandModel& hand = defaultHandModel();
@@ -819,9 +810,7 @@ TEST(Motion, AKeyTheHandTakesFromTheFingerIsLeftQuickly) {
   const auto [m, r] = planNotes(Hand::Left, {
       {34, 1.128642, 3.181393, 5}, {46, 1.128642, 3.181393, 1}, {54, 1.656843, 2.163600, 5},
       {58, 1.656843, 2.667107, 3}, {61, 1.656843, 2.667107, 1}, {56, 2.163600, 2.667107, 4}});
-  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
-  EXPECT_EQ(r.collisions, 0) << (r.collisionExamples.empty() ? "" : r.collisionExamples[0]);
-  EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  expectPlayedCleanly(r);
   EXPECT_GE(m.heldReleasedEarly, 1);  // the thumb's Bb2
 }
 
