@@ -1150,10 +1150,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (nextOn < std::numeric_limits<double>::infinity()) off = std::min(off, std::max(on + minPress, nextOn - cfg.repeatLiftSec));
       // Legato into a neighbouring finger: where the two fingers, this one still down and the
       // neighbour pressing its key, would touch, this one lets go before the neighbour comes
-      // down (legatoLiftSec before its onset), as a pianist lifts a finger out of the way. For
-      // the thumb, any finger is a neighbour: one crossing over it comes down beside it.
+      // down (legatoLiftSec before its onset), as a pianist lifts a finger out of the way. The
+      // thumb and any finger are neighbours: a finger crossing over the thumb comes down beside
+      // it, and the thumb passing under a finger comes up beside it (or onto its key).
       for (int g = 0; g < kFingers; ++g) {
-        if (g == f || (f != 0 && std::abs(g - f) != 1)) continue;
+        if (g == f || (f != 0 && g != 0 && std::abs(g - f) != 1)) continue;
         const std::vector<int>& other = byFinger[g];
         auto it = std::upper_bound(other.begin(), other.end(), on,
                                    [&](double x, int j) { return x < piece.notes[j].onsetSec; });

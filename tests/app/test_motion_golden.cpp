@@ -182,7 +182,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Every note is struck: key-press accuracy 100 %. Guards against losing ground on the rest
-  // (the figures of this version: 36 colliding finger pairs x frames, 11 accidental presses,
+  // (the figures of this version: 35 colliding finger pairs x frames, 10 accidental presses,
   // out of about 410,000 frames; peak hand speed 8.1 m/s).
   EXPECT_EQ(accurate, notes);
   EXPECT_LE(collisions, 50);

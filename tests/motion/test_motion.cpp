@@ -775,6 +775,16 @@ TEST(Motion, AThumbLetsGoAsTheHandFliesOff) {
   EXPECT_LT(a4, static_cast<int>(0.49 * m.fps));
 }
 
+// Greensleeves (pianobooster), 100.8 to 104.6 s, right hand: the middle finger holds E4, and the
+// thumb, passed under it, strikes E4 again. The held finger lets go before the thumb comes up
+// onto its key, as it does for a neighbour; before, the two touched as the thumb arrived.
+TEST(Motion, AFingerLetsGoBeforeTheThumbPassesUnderOntoItsKey) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {61, 0.895627, 1.417366, 1}, {63, 1.417366, 1.939105, 2}, {64, 1.939105, 3.504322, 3},
+      {64, 3.504322, 5.069539, 1}});
+  expectPlayedCleanly(r);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
