@@ -20,6 +20,10 @@
 //   their knuckles where the keys allow, so that the fingers stay parallel instead of touching.
 // - A thumb that a finger crosses over lets go before that finger comes down beside it (as with
 //   legato into a neighbour) and goes back under it low along the white keys' front.
+// - A held key is let go where the hand takes it from the finger, where the finger would touch
+//   a neighbour pressing the next key (both down, the neighbour coming down, or this finger on
+//   its way up; the thumb and every finger count as neighbours), and, for the thumb, where the
+//   hand sets off across the keys faster than thumbLetGoMps.
 // - Last, clearFreeFingers moves each finger that is not holding a key down by the least amount
 //   that clears it of other keys and fingers (a thumb under a finger with room above it, as the
 //   check allows, is left there); those corrections are eased in time (C1).
