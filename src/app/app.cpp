@@ -155,20 +155,24 @@ int runPlan(const PlanArgs& a) {
   }
   os << "kenban plan: " << lp.name << "\n";
   os << "hands assigned from: " << lp.handMethod << "\n";
+  // The first ten of a list, one line each, and how many more.
+  auto firstTen = [&](std::size_t count, auto&& line) {
+    for (std::size_t k = 0; k < std::min<std::size_t>(count, 10); ++k) line(k);
+    if (count > 10) os << "  ... and " << count - 10 << " more\n";
+  };
   if (!shared.empty()) {
     os << "chords wider than a hand: " << shared.size() << (shared.size() == 1 ? " note" : " notes")
        << " taken by the other hand\n";
-    for (std::size_t k = 0; k < std::min<std::size_t>(shared.size(), 10); ++k) {
+    firstTen(shared.size(), [&](std::size_t k) {
       const Note& n = lp.piece.notes[static_cast<std::size_t>(shared[k])];
       os << "  note " << shared[k] << " (" << spellPitch(n.pitch) << " at " << num("%.3f", n.onsetSec) << " s): "
          << handName(n.hand) << " hand\n";
-    }
-    if (shared.size() > 10) os << "  ... and " << shared.size() - 10 << " more\n";
+    });
   }
   if (!share.rolled.empty()) {
     os << "chords too wide to hold with a key inside: " << share.rolled.size()
        << (share.rolled.size() == 1 ? " chord" : " chords") << " rolled from the bottom\n";
-    for (std::size_t k = 0; k < std::min<std::size_t>(share.rolled.size(), 10); ++k) {
+    firstTen(share.rolled.size(), [&](std::size_t k) {
       const std::vector<int>& c = share.rolled[k];
       const Note& first = lp.piece.notes[static_cast<std::size_t>(c.front())];
       os << "  " << handName(first.hand) << " hand at " << num("%.3f", first.onsetSec) << " s:";
@@ -176,8 +180,7 @@ int runPlan(const PlanArgs& a) {
       os << " (notes";
       for (int i : c) os << " " << i;
       os << ")\n";
-    }
-    if (share.rolled.size() > 10) os << "  ... and " << share.rolled.size() - 10 << " more\n";
+    });
   }
   os << "\n";
   if (!a.noList) {

@@ -1260,14 +1260,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           const double moveMm = t < on + 2 * minPress ? 0.5 * cfg.holdMoveMm : cfg.holdMoveMm;
           if (!endCheck && t - lastT < cfg.holdStepSec && glm::length(now - last) < moveMm) continue;
           if (endCheck && t - lastT < 0.002) break;
-          const glm::dvec3 cur = holdAt.back().second;
-          const HandPose pt = poseAt(w, t, hand);
-          const StrikeIk ik = solveStrikeIfReached(hand, side, pt, f, cur);
-          Keyframe kf;
-          kf.t = t;
-          for (int j = 0; j < kJoints; ++j) kf.offset[j] = ik.jointDeg[j] - pt.jointDeg[f][j];
-          HandPose held = pt;
-          held.jointDeg[f] = ik.jointDeg;
           // A thumb lets its key go where the hand sets off across the keys faster than
           // thumbLetGoMps (after its first moments): the hand is on its way elsewhere, and the
           // thumb held on would be dragged under the hand or out through the index finger.
@@ -1282,6 +1274,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             letGo(lo);
             break;
           }
+          const glm::dvec3 cur = holdAt.back().second;
+          const HandPose pt = poseAt(w, t, hand);
+          const StrikeIk ik = solveStrikeIfReached(hand, side, pt, f, cur);
+          Keyframe kf;
+          kf.t = t;
+          for (int j = 0; j < kJoints; ++j) kf.offset[j] = ik.jointDeg[j] - pt.jointDeg[f][j];
+          HandPose held = pt;
+          held.jointDeg[f] = ik.jointDeg;
           if (ik.reached && leavesRoom(hand, side, held, f)) {
             holdKeys.push_back(kf);
             lastT = t;
@@ -1418,10 +1418,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const glm::dvec3 pad = padPosition(hand, side, q, f);
         pressesOwn = keyUnder(kb, pad.x, pad.y) == n.pitch && key.topZMm - pad.z >= 0.8 * key.travelMm;
       }
-      if (pressesOwn) s.down.push_back({std::min(touchOn, on), off});
+      const double downFrom = std::min(touchOn, on);
+      if (pressesOwn) s.down.push_back({downFrom, off});
       // (From the touch at the latest: a stroke chained on from the same key struck again
       // starts after that.)
-      ownKeys[f].push_back({std::min(start, std::min(touchOn, on)), std::max(end, off), n.pitch});
+      ownKeys[f].push_back({std::min(start, downFrom), std::max(end, off), n.pitch});
       chained = chainNext;
       if (!chained) {
         Keyframe k1;

@@ -90,10 +90,10 @@ Session::Session(std::optional<Piece> piece, SessionSettings settings, const Key
   // wide are rolled (fingering/hand_share.h). The player is judged against the piece as
   // written: a rolled chord is the plan's way for this hand, and one struck at once is played
   // as written.
-  if (freePlay_) {
+  const HandShare share = freePlay_ ? HandShare{} : shareAndRoll(piece_, keyboard_, hand_);
+  if (share.writtenOnsetSec.empty()) {
     follower_ = std::make_unique<follow::Follower>(piece_, settings_.follow);
   } else {
-    const HandShare share = shareAndRoll(piece_, keyboard_, hand_);
     Piece written = piece_;
     for (std::size_t i = 0; i < share.writtenOnsetSec.size(); ++i) written.notes[i].onsetSec = share.writtenOnsetSec[i];
     follower_ = std::make_unique<follow::Follower>(written, settings_.follow);
