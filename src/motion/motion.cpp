@@ -1358,12 +1358,39 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (!required && kf.t - s.keys.back().t < kMinGapSec - 1e-9) return;
         s.keys.push_back(kf);
       };
+      // Between two keyframes the joints ease from one posture to the other, and the pad's path
+      // bows (a finger curling as it lifts draws its pad back): over a white key's front part it
+      // can pass below the top of the black key behind, or of another neighbour, as the hand
+      // moves on. Where it would, the pad goes up or down over its own point to just above the
+      // neighbours' tops first (a keyframe half way between).
+      auto dipsIntoNeighbour = [&](const Keyframe& a, const Keyframe& b) {
+        for (const double u : {0.25, 0.5, 0.75}) {
+          const double t = a.t + u * (b.t - a.t);
+          HandPose q = poseAt(w, t, hand);
+          for (int j = 0; j < kJoints; ++j) q.jointDeg[f][j] += a.offset[j] + (b.offset[j] - a.offset[j]) * ease(u);
+          const glm::dvec3 pad = padPosition(hand, side, q, f);
+          const int k = keyUnder(kb, pad.x, pad.y);
+          if (k >= 0 && k != n.pitch && pad.z < kb.key(k).topZMm + cfg.clearanceMm) return true;
+        }
+        return false;
+      };
+      auto clearOfNeighbours = [&](const glm::dvec3& at) {
+        return glm::dvec3(at.x, at.y, kb.config().blackHeightMm + cfg.clearanceMm);
+      };
+      auto pushClear = [&](const Keyframe& kf, const glm::dvec3& at) {
+        if (kf.t - s.keys.back().t < 2 * kMinGapSec || !dipsIntoNeighbour(s.keys.back(), kf)) return;
+        push(solve(0.5 * (s.keys.back().t + kf.t), clearOfNeighbours(at), err), false);
+      };
       if (approach > start + 1e-9 && approach < on - 1e-9) push(solve(approach, above, err), false);
       // The pad meets the key top just before the onset and presses it down quickly, as a key
       // goes down in the last few milliseconds before it sounds.
       const glm::dvec3 touch(pressed.x, pressed.y, key.topZMm + 0.3);
       const double touchOn = on - std::min(cfg.keyDownSec, 0.3 * (on - std::max(start, approach)));
-      if (touchOn > start + 1e-9 && touchOn < on - 1e-9) push(solve(touchOn, touch, err), false);
+      if (touchOn > start + 1e-9 && touchOn < on - 1e-9) {
+        const Keyframe kTouch = solve(touchOn, touch, err);
+        pushClear(kTouch, pressed);
+        push(kTouch, false);
+      }
       push(solve(on, pressed, errOn), true);
       for (const Keyframe& kf : holdKeys) push(kf, false);
       // Pressed until just before the release, and at the key top at the release.
@@ -1407,7 +1434,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double glideAt = lift + 0.5 * (end - lift);
         if (glideAt > s.keys.back().t + 1e-9 && glideAt < end - 1e-9) push(solve(glideAt, *passUnder, err), false);
       } else if (lift > off + 1e-9 && lift < end - 1e-9) {
-        push(solve(lift, over(lastHeld), err), false);
+        const Keyframe kLift = solve(lift, over(lastHeld), err);
+        pushClear(kLift, lastHeld);
+        push(kLift, false);
       }
       // A key the finger does not reach is not held down: the finger comes as near as it can, and
       // keeps clear of the other keys on its way (the check reports the note).

@@ -785,6 +785,18 @@ TEST(Motion, AFingerLetsGoBeforeTheThumbPassesUnderOntoItsKey) {
   expectPlayedCleanly(r);
 }
 
+// prelude.mid (piano-midi.de), 138.9 to 139.9 s, right hand: the hand moves up as the index
+// finger comes down onto D5 beside C#5. Eased from over its key to the key's top, the finger's
+// pad bowed back under C#5's top on its way; it now goes down over its own point to just above
+// the black keys first.
+TEST(Motion, AFingerComingDownBesideABlackKeyStaysOutOfIt) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {70, 0.528955, 0.856824, 3}, {74, 0.528955, 0.856824, 5}, {65, 0.856824, 1.516245, 1},
+      {72, 0.856824, 1.190158, 4}, {75, 0.856824, 1.190158, 5}, {74, 1.190158, 1.516245, 2},
+      {77, 1.190158, 1.516245, 5}});
+  expectPlayedCleanly(r);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
