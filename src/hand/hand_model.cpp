@@ -146,6 +146,10 @@ HandModel withChordMinSpans(HandModel m) {
       if (a >= 1 && b >= a + 2) {
         w = g.fingers[a].radiusMm[1] + g.fingers[b].radiusMm[1];
         for (int k = a + 1; k < b; ++k) w += 2.0 * g.fingers[k].radiusMm[1];
+      } else if (a == 0 && b >= 3) {
+        // The thumb slips under the index finger, not under the fingers beyond it.
+        w = g.fingers[0].radiusMm[1] + g.fingers[b].radiusMm[1];
+        for (int k = 2; k < b; ++k) w += 2.0 * g.fingers[k].radiusMm[1];
       }
       m.chordMinSpanMm[a][b] = w;
     }

@@ -57,9 +57,11 @@ struct HandModel {
   std::array<std::array<double, kFingers>, kFingers> spanComfortMm{};
   std::array<std::array<double, kFingers>, kFingers> spanMaxMm{};
   // Within a chord, the least distance between the pads of fingers a < b that have fingers
-  // between them (not the thumb): those fingers lie side by side between the two, so the pads
-  // are at least their widths apart, at the middle phalanx (capsule radii of the kinematics:
-  // half of a and of b, all of each finger between). 0 for neighbours and pairs with the thumb.
+  // between them: those fingers lie side by side between the two, so the pads are at least
+  // their widths apart, at the middle phalanx (capsule radii of the kinematics: half of a and of
+  // b, all of each finger between). The thumb slips under the index finger, so with the thumb
+  // only the fingers beyond the index count (thumb-ring, thumb-little). 0 for neighbours, the
+  // thumb and the index, and the thumb and the middle finger.
   // Derived, not read from the file (withChordMinSpans).
   std::array<std::array<double, kFingers>, kFingers> chordMinSpanMm{};
 

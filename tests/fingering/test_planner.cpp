@@ -360,6 +360,28 @@ TEST(Planner, ChordFingersLeaveTheFingersBetweenThemRoom) {
     // Not 5-4-2: the ring finger on F#3 a whole tone from the index's Ab3.
     EXPECT_FALSE(r.finger[1] == 4 && r.finger[2] == 2) << r.finger[0] << r.finger[1] << r.finger[2];
   }
+  {
+    // The menuet (piano-midi.de), 197.5 to 199.8 s, left hand: from E2 up to D5+E5 and back down
+    // to E3 and E2. Not thumb and little finger on the whole tone, which would leave the three
+    // fingers between them no room (the thumb slips under the index finger only).
+    Piece p;
+    auto add = [&](int pitch, double on, double off) {
+      Note n;
+      n.pitch = pitch;
+      n.onsetSec = on;
+      n.offsetSec = off;
+      n.hand = Hand::Left;
+      p.notes.push_back(n);
+    };
+    add(40, 0.0, 0.386);
+    add(74, 0.766, 1.145);
+    add(76, 0.766, 1.145);
+    add(52, 1.520, 2.267);
+    add(40, 2.084, 2.267);
+    const PlanResult r = planFingering(p, kb, defaultHandModel());
+    EXPECT_FALSE(r.finger[1] == 5 && r.finger[2] == 1) << r.finger[1] << "-" << r.finger[2];
+    EXPECT_GT(r.finger[1], r.finger[2]);
+  }
 }
 
 // Within a chord, a pair of fingers stretched beyond its comfortable span costs

@@ -482,8 +482,12 @@ TEST(HandModel, ChordFingersWithOthersBetweenThemNeedTheirRoom) {
   EXPECT_NEAR(m.chordMinSpanMm[1][3], 8.0 + 16.0 + 8.0, 0.2);          // index-ring
   EXPECT_NEAR(m.chordMinSpanMm[1][4], 8.0 + 16.0 + 16.0 + 7.0, 0.2);   // index-little
   EXPECT_NEAR(m.chordMinSpanMm[2][4], 8.0 + 16.0 + 7.0, 0.2);          // middle-little
+  // The thumb slips under the index finger: the fingers beyond it count.
+  EXPECT_NEAR(m.chordMinSpanMm[0][3], 9.0 + 16.0 + 8.0, 0.2);          // thumb-ring
+  EXPECT_NEAR(m.chordMinSpanMm[0][4], 9.0 + 16.0 + 16.0 + 7.0, 0.2);   // thumb-little
+  EXPECT_EQ(m.chordMinSpanMm[0][1], 0.0);
+  EXPECT_EQ(m.chordMinSpanMm[0][2], 0.0);
   for (int a = 0; a < kFingers; ++a) {
-    EXPECT_EQ(m.chordMinSpanMm[0][a], 0.0);
     if (a + 1 < kFingers) {
       EXPECT_EQ(m.chordMinSpanMm[a][a + 1], 0.0);
     }
