@@ -1185,8 +1185,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           // lets go legatoLiftSec before. Clear then, but touching on the way up (a finger curls
           // as it lifts, and one turned toward its neighbour swings into it): its key is up by
           // the time the neighbour's goes down.
+          // (Where the two cross, a finger coming down over the held thumb or the thumb passing
+          // under the held finger, they pass within a few millimetres of each other on the way,
+          // wherever they end: this one always lets go legatoLiftSec before.)
           double liftBy = cfg.legatoLiftSec;
-          if (!touch(downF, downG) && !touch(downF, topG)) {
+          const double towardThumb = (downG.x - downF.x) * (side == Hand::Right ? -1.0 : 1.0);
+          const bool crossing = (f == 0 && towardThumb > 0.0) || (g == 0 && towardThumb < 0.0);
+          if (!crossing && !touch(downF, downG) && !touch(downF, topG)) {
             if (!touch(topF, downG)) continue;
             liftBy = cfg.keyDownSec;
           }

@@ -43,7 +43,8 @@ struct MotionConfig {
   // neighbour touching its key top; while the key is held, or up to this long after its
   // release, when the finger is still on its way up) lets go this long before that onset; one
   // that would touch it only on its way up (its pad at its key top) has its key up by then
-  // (keyDownSec before).
+  // (keyDownSec before). Where the two cross (a finger over the held thumb, the thumb under a
+  // held finger) it always lets go legatoLiftSec before: they pass too close on the way.
   double legatoLiftSec = 0.012;
   double legatoGapMm = 2.0;  // ... where they would come closer than this
   // A thumb let go after a finger crossed over it (that finger's key at least passUnderMinMm

@@ -785,6 +785,34 @@ TEST(Motion, AFingerLetsGoBeforeTheThumbPassesUnderOntoItsKey) {
   expectPlayedCleanly(r);
 }
 
+// Crossings: where a finger comes down over the held thumb, or the thumb passes under a held
+// finger, the two pass within millimetres of each other on the way, wherever they end; the one
+// holding lets go legatoLiftSec before. Before, both held on and touched as the other arrived.
+// mozart_sonfacile.mxl (pianoplayer), 108.0 to 109.2 s, right hand: the scale down G5 to F5 with
+// 2-1, then the middle finger over the thumb onto E5.
+TEST(Motion, TheThumbLetsGoAsAFingerCrossesOverIt) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {81, 0.5625, 0.6875, 3}, {83, 0.6875, 0.8125, 4}, {84, 0.8125, 0.9375, 5},
+      {83, 0.9375, 1.0625, 4}, {81, 1.0625, 1.1875, 3}, {79, 1.1875, 1.3125, 2},
+      {77, 1.3125, 1.4375, 1}, {76, 1.4375, 1.5625, 3}, {77, 1.5625, 1.6875, 1},
+      {79, 1.6875, 1.8125, 2}});
+  expectPlayedCleanly(r);
+  // F5 (struck twice, 0.125 s each time) is held but for legatoLiftSec before E5, and a frame or
+  // two at its ends.
+  const int f5 = framesPressed(m, Hand::Right, 1, 77, 0.5);
+  EXPECT_GE(f5, static_cast<int>((0.25 - MotionConfig{}.legatoLiftSec) * m.fps) - 3);
+}
+
+// The menuet (piano-midi.de), 22.8 to 24.8 s, right hand: the middle finger holds C4 for a second
+// while the thumb passes under it onto D4.
+TEST(Motion, AHeldFingerLetsGoAsTheThumbPassesUnderIt) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {57, 0.997005, 1.072954, 1}, {59, 1.198810, 1.274323, 2}, {60, 1.399749, 2.403877, 3},
+      {62, 1.599829, 1.674382, 1}, {64, 1.798637, 2.403877, 2}, {66, 1.997444, 2.071997, 3},
+      {68, 2.195832, 2.273849, 4}, {62, 2.403877, 4.146911, 2}, {64, 2.403877, 4.359710, 3}});
+  expectPlayedCleanly(r);
+}
+
 // prelude.mid (piano-midi.de), 138.9 to 139.9 s, right hand: the hand moves up as the index
 // finger comes down onto D5 beside C#5. Eased from over its key to the key's top, the finger's
 // pad bowed back under C#5's top on its way; it now goes down over its own point to just above
