@@ -182,11 +182,11 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Every note is struck: key-press accuracy 100 %. Guards against losing ground on the rest
-  // (the figures of this version: 35 colliding finger pairs x frames, 10 accidental presses,
+  // (the figures of this version: 19 colliding finger pairs x frames, 8 accidental presses,
   // out of about 410,000 frames; peak hand speed 8.1 m/s).
   EXPECT_EQ(accurate, notes);
-  EXPECT_LE(collisions, 50);
-  EXPECT_LE(accidental, 20);
+  EXPECT_LE(collisions, 30);
+  EXPECT_LE(accidental, 14);
   EXPECT_LE(peak, 12.0);
 }
 
