@@ -1366,8 +1366,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // Between two keyframes the joints ease from one posture to the other, and the pad's path
       // bows (a finger curling as it lifts draws its pad back): over a white key's front part it
       // can pass below the top of the black key behind, or of another neighbour, as the hand
-      // moves on. Where it would, the pad goes up or down over its own point to just above the
-      // neighbours' tops first (a keyframe half way between).
+      // moves on. So can a pad that comes to the edge of its own key below the black tops: the
+      // lift that clears a pad off its key straightens the knuckle, drawing it back too. Where
+      // either would happen, the pad goes up or down over its own point to just above the black
+      // tops first (a keyframe half way between).
       auto dipsIntoNeighbour = [&](const Keyframe& a, const Keyframe& b) {
         for (const double u : {0.25, 0.5, 0.75}) {
           const double t = a.t + u * (b.t - a.t);
@@ -1376,6 +1378,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           const glm::dvec3 pad = padPosition(hand, side, q, f);
           const int k = keyUnder(kb, pad.x, pad.y);
           if (k >= 0 && k != n.pitch && pad.z < kb.key(k).topZMm + cfg.clearanceMm) return true;
+          if (pad.z < kb.config().blackHeightMm + cfg.clearanceMm && outsideKeyMm(kb, key, pad) > -cfg.offKeyInsideMm) return true;
         }
         return false;
       };

@@ -182,11 +182,11 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Every note is struck: key-press accuracy 100 %. Guards against losing ground on the rest
-  // (the figures of this version: 19 colliding finger pairs x frames, 8 accidental presses,
+  // (the figures of this version: 19 colliding finger pairs x frames, 5 accidental presses,
   // out of about 410,000 frames; peak hand speed 8.1 m/s).
   EXPECT_EQ(accurate, notes);
   EXPECT_LE(collisions, 30);
-  EXPECT_LE(accidental, 14);
+  EXPECT_LE(accidental, 10);
   EXPECT_LE(peak, 12.0);
 }
 
@@ -303,6 +303,9 @@ TEST(MotionCheck, AChildsHandPlaysTheBeginnerPieces) {
     EXPECT_GE(r.f1, 0.98) << e.path();
     EXPECT_EQ(r.jointViolations, 0) << e.path();
     EXPECT_EQ(r.nonFiniteFrames, 0) << e.path();
+    // (05-ChordOfFMajor: the ring finger's pad, let go of A3 as the hand moves on, was drawn
+    // back under B-flat's top by the lift that clears it off its key.)
+    EXPECT_EQ(r.accidentalPresses, 0) << e.path() << (r.accidentalExamples.empty() ? "" : ": " + r.accidentalExamples[0]);
   }
   EXPECT_EQ(files, 6);
 }
