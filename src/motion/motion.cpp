@@ -9,7 +9,9 @@
 //   offset, back in the following posture) and two more inside it: over the key at strikeLiftMm
 //   shortly before the onset and shortly after the offset, so that the pad goes down onto its own
 //   key and comes up from it vertically instead of sweeping across neighbours; held keys get hold
-//   keyframes as the wrist moves.
+//   keyframes as the wrist moves. Where the eased path down to the key or up from it would pass
+//   below a neighbour's top (or reach its own key's edge below the black tops), one more half
+//   way puts the pad just above the black tops over its own point.
 // - Interpolation: each finger's joints are its following posture plus an offset; the offset is 0
 //   at the stroke's first and last keyframes and is interpolated by cubic Hermite segments with
 //   zero slope at every keyframe, so every joint is C1 in time.
@@ -18,8 +20,9 @@
 // - Keys are struck at their centres (trajectory.h, strikePoints), except that neighbouring
 //   fingers (not the thumb) holding close keys together strike apart on them, as far apart as
 //   their knuckles where the keys allow, so that the fingers stay parallel instead of touching.
-// - A thumb that a finger crosses over lets go before that finger comes down beside it (as with
-//   legato into a neighbour) and goes back under it low along the white keys' front.
+// - Where the thumb and a finger cross (a finger over the held thumb, the thumb under a held
+//   finger), the one holding lets go legatoLiftSec before the other comes down; a thumb crossed
+//   over goes back under the finger low along the white keys' front.
 // - A held key is let go where the hand takes it from the finger, where the finger would touch
 //   a neighbour pressing the next key (both down, the neighbour coming down, or this finger on
 //   its way up; the thumb and every finger count as neighbours), and, for the thumb, where the
