@@ -93,6 +93,26 @@ LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool str
   return out;
 }
 
+midi::SmfFile pianistsPart(const midi::SmfFile& file, int* leftOutNotes) {
+  Piece piece = midi::smfToPiece(file);
+  const HandSplitReport rep = assignHands(piece);
+  midi::SmfFile out = file;
+  int left = 0;
+  for (std::size_t t = 0; t < out.tracks.size(); ++t) {
+    const bool accompaniment =
+        std::find(rep.droppedTracks.begin(), rep.droppedTracks.end(), static_cast<int>(t)) != rep.droppedTracks.end();
+    std::vector<midi::SmfEvent>& events = out.tracks[t].events;
+    std::erase_if(events, [&](const midi::SmfEvent& e) {
+      const bool channel = e.status >= 0x80 && e.status < 0xF0;
+      const bool drop = channel && (accompaniment || (e.status & 0x0F) == 9);
+      if (drop && (e.status & 0xF0) == 0x90 && e.data.size() == 2 && e.data[1] > 0) ++left;
+      return drop;
+    });
+  }
+  if (leftOutNotes) *leftOutNotes = left;
+  return out;
+}
+
 HandShare shareHands(LoadedPiece& piece, const Keyboard& keyboard, const HandModel& hand) {
   if (piece.kind == "pig") return {};
   return shareAndRoll(piece.piece, keyboard, hand);

@@ -10,6 +10,7 @@
 #include "fingering/planner.h"
 #include "hand/hand_model.h"
 #include "keyboard/keyboard.h"
+#include "midi_io/smf.h"
 #include "music/piece.h"
 
 namespace kenban::app {
@@ -33,6 +34,12 @@ struct LoadedPiece {
 // Reads a .mid/.midi/.kar/.rmi (SMF, lenient unless strict) or a PIG .txt; with no path, the
 // embedded default piece. Throws InputError naming the file and the problem.
 LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool strict);
+
+// The pianist's part of a MIDI file, for a replay to play as if played live: the file without
+// the channel messages of its accompaniment (the tracks the hand split drops, such as
+// PianoBooster's drums, guitars and strings, and the percussion channel 10 of every track).
+// Meta events (the tempo map) stay. `leftOutNotes` (optional) counts the notes left out.
+midi::SmfFile pianistsPart(const midi::SmfFile& file, int* leftOutNotes = nullptr);
 
 // The other hand takes notes of chords wider than a hand, and chords still too wide are rolled
 // (fingering/hand_share.h), except in a PIG file, whose hands and times are a fingering's.

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "app/common.h"
 #include "app/take_files.h"
 #include "midi_io/user_dirs.h"
 
@@ -129,7 +130,7 @@ void Companion::start(const TakeSettings& settings, std::int64_t nowNs) {
       errors_.push_back("cannot replay " + f.error().toString());
       return;
     }
-    replayFile_ = std::move(f.value());
+    replayFile_ = pianistsPart(f.value());
   }
   settings_ = settings;
   state_ = CompanionState::Starting;

@@ -56,7 +56,8 @@ struct Checked {
   follow::WaitStrictness strictness = follow::WaitStrictness::AllowOneWrong;
   std::optional<follow::LoopRange> loop;
   std::optional<LoadedPiece> piece;
-  std::optional<midi::SmfFile> replay;
+  std::optional<midi::SmfFile> replay;  // the pianist's part (app/common.h)
+  int replayLeftOut = 0;                 // accompaniment notes left out of it
   midi::ReplayOptions replayOptions;
 };
 
@@ -141,7 +142,7 @@ Checked check(const FollowArgs& a) {
     if (!std::filesystem::is_regular_file(a.replay, ec)) throw InputError("--replay " + a.replay + ": no such file");
     Result<midi::SmfFile> f = midi::readSmfFile(a.replay, midi::SmfMode::Lenient);
     if (!f) throw InputError("--replay " + f.error().toString());
-    c.replay = std::move(f.value());
+    c.replay = pianistsPart(f.value(), &c.replayLeftOut);
     c.replayOptions.speed = speed > 0.0 ? speed : 1.0;
     c.replayOptions.virtualClock = speed == 0.0;
     c.replayOptions.fromSec = fromSec;
@@ -423,7 +424,8 @@ int runFollow(const FollowArgs& a) {
     say("replaying " + a.replay +
         (virtualClock ? " as fast as possible (timed as at speed " + num("%g", c.replayOptions.speed) + ")"
          : c.replayOptions.speed != 1.0 ? " at speed " + num("%g", c.replayOptions.speed)
-                                        : ""));
+                                        : "") +
+        (c.replayLeftOut > 0 ? "; its accompaniment (" + std::to_string(c.replayLeftOut) + " notes) left out" : ""));
   } else {
     midi::LiveInputConfig cfg;
     cfg.api = c.api;

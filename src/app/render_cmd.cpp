@@ -131,7 +131,7 @@ Checked check(const RenderArgs& a) {
     if (a.replay.empty() && !a.piece.empty()) throw InputError("--piece " + replay.error().toString());
     throw InputError("--replay " + replay.error().toString());
   }
-  c.replay = std::make_shared<const midi::SmfFile>(std::move(replay.value()));
+  c.replay = std::make_shared<const midi::SmfFile>(pianistsPart(replay.value()));
   c.replayName = !a.replay.empty() ? a.replay : !a.piece.empty() ? a.piece : "the default piece";
   return c;
 }

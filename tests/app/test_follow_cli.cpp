@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/common.h"
 #include "midi_io/smf.h"
 #include "midi_io/take_journal.h"
 #include "test_support.h"
@@ -315,6 +316,78 @@ TEST(FollowCli, SpeedZeroGivesTheVerdictsOfATimedReplayAtOnce) {
     worstMs = std::max(worstMs, 1000.0 * std::fabs(played.notes[i].onsetSec - original.notes[i].onsetSec - shift));
   }
   EXPECT_LT(worstMs, 1.0) << "the take's onsets are the file's (to the take file's tick)";
+  fs::remove_all(home);
+}
+
+// --- the pianist's part ---------------------------------------------------------------------------
+// A replay plays what a pianist plays: a file's accompaniment tracks (those the hand split drops)
+// and its percussion channel are left out, its tempo map kept; a take (one piano track) is played
+// whole.
+TEST(ReplayPart, TheAccompanimentOfAFileIsLeftOutOfItsReplay) {
+  auto note = [](double on, double off, int ch, int pitch) {
+    std::vector<midi::SmfEvent> v(2);
+    v[0].tick = static_cast<std::uint64_t>(on * 960);
+    v[0].timeSec = on;
+    v[0].status = static_cast<std::uint8_t>(0x90 | ch);
+    v[0].data = {static_cast<std::uint8_t>(pitch), 80};
+    v[1].tick = static_cast<std::uint64_t>(off * 960);
+    v[1].timeSec = off;
+    v[1].status = static_cast<std::uint8_t>(0x80 | ch);
+    v[1].data = {static_cast<std::uint8_t>(pitch), 0};
+    return v;
+  };
+  auto track = [&](const std::string& name, int ch, std::initializer_list<int> pitches) {
+    midi::SmfTrack t;
+    t.name = name;
+    double on = 0.0;
+    for (int p : pitches) {
+      for (const midi::SmfEvent& e : note(on, on + 0.4, ch, p)) t.events.push_back(e);
+      on += 0.5;
+    }
+    return t;
+  };
+  midi::SmfFile f;
+  f.format = 1;
+  midi::SmfTrack tempo;
+  midi::SmfEvent set;
+  set.status = 0xFF;
+  set.metaType = 0x51;
+  set.data = {0x07, 0xA1, 0x20};
+  tempo.events.push_back(set);
+  f.tracks.push_back(tempo);
+  f.tracks.push_back(track("Right Hand", 0, {72, 74, 76, 77}));
+  f.tracks.push_back(track("Left Hand", 1, {48, 50, 52, 53}));
+  f.tracks.push_back(track("Guitar", 2, {60, 62, 64, 65}));  // sounds with the hands: accompaniment
+  for (const midi::SmfEvent& e : note(0.25, 0.3, 9, 42)) f.tracks[1].events.push_back(e);  // a hi-hat
+  int left = -1;
+  const midi::SmfFile part = app::pianistsPart(f, &left);
+  EXPECT_EQ(left, 5);
+  ASSERT_EQ(part.tracks.size(), 4u);
+  EXPECT_EQ(part.tracks[0].events.size(), 1u);  // the tempo
+  EXPECT_EQ(part.tracks[1].events.size(), 8u);
+  EXPECT_EQ(part.tracks[2].events.size(), 8u);
+  EXPECT_TRUE(part.tracks[3].events.empty());
+  for (const midi::SmfEvent& e : part.tracks[1].events) EXPECT_EQ(e.status & 0x0F, 0);
+  // One piano track, as a take is: all of it.
+  midi::SmfFile take;
+  take.tracks.push_back(track("", 0, {60, 64, 67, 72}));
+  const midi::SmfFile whole = app::pianistsPart(take, &left);
+  EXPECT_EQ(left, 0);
+  EXPECT_EQ(whole.tracks[0].events.size(), 8u);
+}
+
+// PianoBooster's Greensleeves has guitar, bass and drum tracks: replayed against itself it was
+// judged 73 % (the accompaniment's notes taken for the player's: 1160 extra); its piano part alone
+// is played right, every note.
+TEST(FollowCli, AFileReplayedAgainstItselfIsPlayedWithoutItsAccompaniment) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const fs::path file = corpus / "scores/pianobooster/BoosterMusic/06-Greensleeves.mid";
+  const fs::path home = freshHome();
+  const CliResult r = kenban(home, "follow --piece " + file.string() + " --replay " + file.string() + " --speed 0");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("its accompaniment (1280 notes) left out"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("210 of 210 judged: 210 on time"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" 0 extra"), std::string::npos) << r.out;
   fs::remove_all(home);
 }
 
