@@ -59,6 +59,9 @@ CLI::App* addSendCommand(CLI::App& app, SendArgs& a) {
   sub->add_option("--speed", a.speed, "Speed factor (2 = twice as fast); default 1");
   sub->add_option("--from", a.fromSec, "Start this many seconds into the file; default 0");
   sub->add_option("--wait", a.waitSec, "Seconds to wait for the destination port to appear; default 3");
+  sub->add_flag("--with-accompaniment", a.withAccompaniment,
+               "Also play the file's accompaniment (the tracks that are not the piano's, and "
+               "percussion), which is left out by default as a pianist does not play it");
   sub->add_option("--log", a.log,
                   "Write one row per message sent: steady_ns (the steady clock just before it was "
                   "handed to the MIDI system), file_time_s, bytes (hex) (CSV)");
@@ -92,7 +95,9 @@ int runSend(const SendArgs& a) {
   }
   Result<midi::SmfFile> file = midi::readSmfFile(a.file, midi::SmfMode::Lenient);
   if (!file) throw InputError(file.error().toString());
-  const std::vector<midi::TimedMessage> schedule = midi::buildReplaySchedule(file.value(), options);
+  int leftOut = 0;
+  const std::vector<midi::TimedMessage> schedule =
+      midi::buildReplaySchedule(a.withAccompaniment ? file.value() : pianistsPart(file.value(), &leftOut), options);
 
   StopSignals signals;  // before the MIDI client starts its threads, so that they inherit it
   midi::MidiOutput out;
@@ -176,7 +181,8 @@ int runSend(const SendArgs& a) {
   const double sec = std::chrono::duration<double>(Clock::now() - start).count();
   std::cout << "kenban send: " << a.file << " -> " << dest << ": " << sent << " of " << schedule.size()
             << " messages in " << num(std::round(sec * 1000.0) / 1000.0) << " s"
-            << (stopped ? " (stopped by a signal at " + fixed6(stopFileSec) + " s into the file)" : "") << "\n";
+            << (stopped ? " (stopped by a signal at " + fixed6(stopFileSec) + " s into the file)" : "")
+            << (leftOut > 0 ? "; its accompaniment (" + std::to_string(leftOut) + " notes) left out" : "") << "\n";
   return stopped ? 130 : kExitOk;
 }
 

@@ -18,6 +18,7 @@ struct SendArgs {
   double fromSec = 0.0;
   double waitSec = 3.0;  // how long to wait for the destination to appear
   std::string log;       // OUT.csv: steady_ns,file_time_s,bytes per message sent
+  bool withAccompaniment = false;  // also the tracks and channel a replay leaves out (pianistsPart)
 };
 
 // Registers the `send` subcommand on `app`, filling `a`; returns it.

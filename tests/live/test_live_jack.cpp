@@ -8,8 +8,12 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
+#include <algorithm>
+#include <cstring>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <thread>
 
@@ -17,6 +21,7 @@
 #include "live_test_util.h"
 #include "midi_io/live_input.h"
 #include "midi_io/midi_output.h"
+#include "midi_io/smf.h"
 #include "midi_io/take_journal.h"
 #include "test_support.h"
 
@@ -145,6 +150,75 @@ TEST_F(LiveJack, SendPlaysAFileIntoLiveInputWithItsTiming) {
   EXPECT_LT(t.medianMs, 3.0);
   EXPECT_LT(t.p90Ms, 10.0);
   EXPECT_LT(t.maxMs, 100.0);  // a sanity bound: a loaded machine wakes a thread late now and then
+}
+
+// --- a file with an accompaniment: the pianist's part, unless asked for all -------------------------
+// Two hand tracks, a strings track that sounds with them and a hi-hat on channel 10: `send` plays
+// the hands' eight notes, as a pianist would; with --with-accompaniment all thirteen.
+TEST_F(LiveJack, SendPlaysThePianistsPartUnlessAskedForTheAccompaniment) {
+  SmfFile f;
+  f.format = 1;
+  f.division = 480;
+  f.tracks.resize(4);
+  const std::array<const char*, 4> names{"", "Right Hand", "Left Hand", "Strings"};
+  const std::array<int, 4> base{0, 72, 48, 60};
+  for (int t = 1; t < 4; ++t) {
+    f.tracks[t].name = names[t];
+    SmfEvent name;
+    name.status = 0xFF;
+    name.metaType = 0x03;
+    name.data.assign(names[t], names[t] + std::strlen(names[t]));
+    f.tracks[t].events.push_back(name);
+    for (int k = 0; k < 4; ++k) {
+      for (const bool on : {true, false}) {
+        SmfEvent e;
+        e.tick = static_cast<std::uint64_t>(240 * k + (on ? 0 : 200));
+        e.status = static_cast<std::uint8_t>((on ? 0x90 : 0x80) | (t - 1));
+        e.data = {static_cast<std::uint8_t>(base[t] + 2 * k), static_cast<std::uint8_t>(on ? 80 : 0)};
+        f.tracks[t].events.push_back(e);
+      }
+    }
+  }
+  for (const bool on : {true, false}) {  // the hi-hat, in the right hand's track
+    SmfEvent e;
+    e.tick = on ? 120 : 150;
+    e.status = on ? 0x99 : 0x89;
+    e.data = {42, static_cast<std::uint8_t>(on ? 80 : 0)};
+    f.tracks[1].events.push_back(e);
+  }
+  std::stable_sort(f.tracks[1].events.begin(), f.tracks[1].events.end(),
+                   [](const SmfEvent& a, const SmfEvent& b) { return a.tick < b.tick; });
+  const std::vector<std::uint8_t> bytes = writeSmf(f);
+  {
+    std::ofstream out(dir_ / "band.mid", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+
+  for (const bool all : {false, true}) {
+    EventRing ring(8192);
+    LiveInputConfig cfg = jackInput("kenban-live");
+    cfg.listen = true;
+    LiveInput input(ring, cfg);
+    ASSERT_TRUE(input.start(LiveInput::nowNs()));
+    Consumer consumer(input, ring);
+    std::vector<std::string> args{kenbanExe(), "send", (dir_ / "band.mid").string(), "--port", "kenban-live", "--api", "jack"};
+    if (all) args.push_back("--with-accompaniment");
+    test::ChildProcess send;
+    ASSERT_TRUE(send.start(args, dir_ / "send.out"));
+    ASSERT_TRUE(consumer.runUntil([&] { return !send.running(); }, 30s)) << send.output();
+    consumer.runFor(100ms);
+    ASSERT_EQ(send.wait(0ms), 0) << send.output();
+    int notes = 0, drums = 0;
+    for (const MidiEvent& e : consumer.got) {
+      if (!e.isNoteOn()) continue;
+      ++notes;
+      drums += (e.bytes[0] & 0x0F) == 9;
+    }
+    EXPECT_EQ(notes, all ? 13 : 8) << send.output();
+    EXPECT_EQ(drums, all ? 1 : 0);
+    EXPECT_EQ(send.output().find("its accompaniment (5 notes) left out") != std::string::npos, !all) << send.output();
+    input.stop();
+  }
 }
 
 // --- a burst: about 1000 notes a second for 10 s, nothing lost ---------------------------------------
