@@ -98,6 +98,8 @@ midi::SmfFile pianistsPart(const midi::SmfFile& file, int* leftOutNotes) {
   const HandSplitReport rep = assignHands(piece);
   midi::SmfFile out = file;
   int left = 0;
+  if (leftOutNotes) *leftOutNotes = 0;
+  if (piece.notes.empty()) return out;  // nothing but "accompaniment" (a take on channel 10): all of it
   for (std::size_t t = 0; t < out.tracks.size(); ++t) {
     const bool accompaniment =
         std::find(rep.droppedTracks.begin(), rep.droppedTracks.end(), static_cast<int>(t)) != rep.droppedTracks.end();

@@ -38,7 +38,8 @@ LoadedPiece loadPiece(const std::optional<std::filesystem::path>& path, bool str
 // The pianist's part of a MIDI file, for a replay to play as if played live: the file without
 // the channel messages of its accompaniment (the tracks the hand split drops, such as
 // PianoBooster's drums, guitars and strings, and the percussion channel 10 of every track).
-// Meta events (the tempo map) stay. `leftOutNotes` (optional) counts the notes left out.
+// Meta events (the tempo map) stay; a file with nothing else (a take recorded on channel 10)
+// is played whole. `leftOutNotes` (optional) counts the notes left out.
 midi::SmfFile pianistsPart(const midi::SmfFile& file, int* leftOutNotes = nullptr);
 
 // The other hand takes notes of chords wider than a hand, and chords still too wide are rolled

@@ -374,6 +374,10 @@ TEST(ReplayPart, TheAccompanimentOfAFileIsLeftOutOfItsReplay) {
   const midi::SmfFile whole = app::pianistsPart(take, &left);
   EXPECT_EQ(left, 0);
   EXPECT_EQ(whole.tracks[0].events.size(), 8u);
+  // A take whose keyboard sends on channel 10: all of it too, not nothing.
+  for (midi::SmfEvent& e : take.tracks[0].events) e.status = static_cast<std::uint8_t>((e.status & 0xF0) | 9);
+  EXPECT_EQ(app::pianistsPart(take, &left).tracks[0].events.size(), 8u);
+  EXPECT_EQ(left, 0);
 }
 
 // PianoBooster's Greensleeves has guitar, bass and drum tracks: replayed against itself it was
