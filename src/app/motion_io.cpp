@@ -64,6 +64,7 @@ nlohmann::json checkJson(const MotionCheckReport& r) {
           {"notes_inaccurate", r.notes - r.notesAccurate},
           {"inaccurate_examples", r.inaccurate},
           {"frame_f1", r.f1},
+          {"frame_f1_bound", r.f1Bound},
           {"frame_precision", r.precision},
           {"frame_recall", r.recall},
           {"frames_scored", r.framesScored},
@@ -94,13 +95,14 @@ std::string checkText(const MotionCheckReport& r) {
                 "motion check\n"
                 "  key-press accuracy   %6.2f %%  (%d of %d notes)\n"
                 "  frame key-press F1   %8.4f  (precision %.4f, recall %.4f, %d frames)\n"
+                "  ... at most          %8.4f  (each hand holding five keys within its widest span)\n"
                 "  non-finite frames    %6ld\n"
                 "  joint-limit breaks   %6ld\n"
                 "  finger collisions    %6ld  (and %ld thumb-under contacts, not counted)\n"
                 "  accidental presses   %6ld\n"
                 "  peak hand speed      right %.2f m/s, left %.2f m/s\n",
                 100.0 * r.accuracy(), r.notesAccurate, r.notes, r.f1, r.precision, r.recall,
-                r.framesScored, r.nonFiniteFrames, r.jointViolations, r.collisions, r.thumbUnderContacts,
+                r.framesScored, r.f1Bound, r.nonFiniteFrames, r.jointViolations, r.collisions, r.thumbUnderContacts,
                 r.accidentalPresses, r.peakSpeedRightMps, r.peakSpeedLeftMps);
   std::string s = buf;
   const long missed = r.missedRestrike + r.missedFingerMoves + r.missedEdges + r.missedLetGo;

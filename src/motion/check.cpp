@@ -180,10 +180,38 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
   }
   std::vector<long> letGoFrames(nn, 0);
   double f1Sum = 0.0, pSum = 0.0, rSum = 0.0;
+  double boundSum = 0.0;
+  long boundFrames = 0;
+  // How many of one hand's sounding keys (lateral positions, sorted) a hand holds at most.
+  const double widest = hand.spanMaxMm[0][kFingers - 1] + kb.config().whiteKeyPitchMm;
+  auto holdable = [&](const std::vector<double>& xs) {
+    std::size_t best = 0;
+    for (std::size_t a = 0, b = 0; a < xs.size(); ++a) {
+      while (b < xs.size() && xs[b] - xs[a] <= widest) ++b;
+      best = std::max(best, std::min<std::size_t>(b - a, kFingers));
+    }
+    return best;
+  };
   for (std::size_t f = 0; f < nf; ++f) {
     std::set<int> down;      // keys pressed by pads
     std::set<int> expected;  // keys of the notes sounding
     for (int i : sounding[f]) expected.insert(piece.notes[i].pitch);
+    {
+      std::set<int> ofHand[2];
+      for (int i : sounding[f]) ofHand[piece.notes[i].hand == Hand::Left ? 1 : 0].insert(piece.notes[i].pitch);
+      std::size_t all = 0, held = 0;
+      for (const std::set<int>& keys : ofHand) {
+        std::vector<double> xs;
+        for (int k : keys) xs.push_back(kb.key(k).lateralMm);
+        all += xs.size();
+        held += holdable(xs);
+      }
+      if (all > 0) {
+        const double r = static_cast<double>(held) / static_cast<double>(all);
+        boundSum += 2 * r / (1 + r);
+        ++boundFrames;
+      }
+    }
     for (const HandMotion* hm : {&motion.right, &motion.left}) {
       if (!hm->used) continue;
       if (!std::all_of(hm->frames[f].begin(), hm->frames[f].end(), [](double v) { return std::isfinite(v); })) {
@@ -284,6 +312,7 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
     f1Sum += (p + r) > 0 ? 2 * p * r / (p + r) : 0.0;
     ++rep.framesScored;
   }
+  if (boundFrames > 0) rep.f1Bound = boundSum / static_cast<double>(boundFrames);
   if (rep.framesScored > 0) {
     rep.f1 = f1Sum / rep.framesScored;
     rep.precision = pSum / rep.framesScored;

@@ -40,6 +40,11 @@ struct MotionCheckReport {
   double precision = 1.0;
   double recall = 1.0;
   int framesScored = 0;
+  // The most frame F1 any motion of these hands could reach: per frame, each hand holds at most
+  // five of its sounding keys, within its widest span (thumb to little finger, plus a white
+  // key's width for where the pads lie on their keys), and presses nothing else. A bound, not a
+  // target: where it is low the piece holds more keys in one hand than a hand can.
+  double f1Bound = 1.0;
   // Key-frames missed (a note's key not down in a frame where the note sounds), by cause, first
   // that applies: the key is struck again soon (it comes up first); the note's finger moves to
   // its next note (it strikes it within fingerMoveSec, or already while this note sounds); the

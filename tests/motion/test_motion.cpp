@@ -785,6 +785,30 @@ TEST(Motion, AFingerLetsGoBeforeTheThumbPassesUnderOntoItsKey) {
   expectPlayedCleanly(r);
 }
 
+// The check's F1 bound: six keys held together in the right hand (five can be held) and two in
+// the left three octaves apart (one can): at most 6 of 8 keys down in every frame, F1 at most
+// 2 (3/4) / (1 + 3/4) = 6/7, and the motion's F1 no higher. A scale: 1.
+TEST(MotionCheck, TheF1BoundCountsTheKeysAHandCanHold) {
+  Piece p;
+  std::vector<int> fingers;
+  int f = 1;
+  for (int pitch : {60, 62, 64, 65, 67, 69}) {
+    p.notes.push_back(note(pitch, Hand::Right, 0.5, 1.5));
+    fingers.push_back(std::min(f++, 5));
+  }
+  p.notes.push_back(note(36, Hand::Left, 0.5, 1.5));
+  fingers.push_back(5);
+  p.notes.push_back(note(72, Hand::Left, 0.5, 1.5));
+  fingers.push_back(1);
+  const auto [m, r] = planFingered(p, fingers);
+  EXPECT_NEAR(r.f1Bound, 6.0 / 7.0, 1e-9);
+  EXPECT_LE(r.f1, r.f1Bound + 1e-9);
+  const auto [ms, rs] = planNotes(Hand::Right, {{60, 0.5, 0.75, 1}, {62, 0.75, 1.0, 2}, {64, 1.0, 1.25, 3},
+                                                {65, 1.25, 1.5, 1}, {67, 1.5, 1.75, 2}});
+  EXPECT_DOUBLE_EQ(rs.f1Bound, 1.0);
+  EXPECT_LT(rs.f1, 1.0);
+}
+
 // Crossings: where a finger comes down over the held thumb, or the thumb passes under a held
 // finger, the two pass within millimetres of each other on the way, wherever they end; the one
 // holding lets go legatoLiftSec before. Before, both held on and touched as the other arrived.
