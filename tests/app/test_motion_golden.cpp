@@ -157,10 +157,11 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
     const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand);
     const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
     const std::string rel = std::filesystem::relative(f, corpus).string();
-    std::printf("[ measured ] %-58s %5d notes: accuracy %6.2f %%, F1 %.4f, joints %ld, "
+    std::printf("[ measured ] %-58s %5d notes: accuracy %6.2f %%, F1 %.4f (at most %.4f), joints %ld, "
                 "collisions %ld, accidental %ld, peak %.2f/%.2f m/s\n",
-                rel.c_str(), r.notes, 100 * r.accuracy(), r.f1, r.jointViolations, r.collisions,
+                rel.c_str(), r.notes, 100 * r.accuracy(), r.f1, r.f1Bound, r.jointViolations, r.collisions,
                 r.accidentalPresses, r.peakSpeedRightMps, r.peakSpeedLeftMps);
+    EXPECT_LE(r.f1, r.f1Bound + 1e-9) << rel;
     notes += r.notes;
     accurate += r.notesAccurate;
     joints += r.jointViolations;
