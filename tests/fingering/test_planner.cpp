@@ -330,14 +330,7 @@ TEST(Planner, ChordFingersLeaveTheFingersBetweenThemRoom) {
   const Keyboard kb;
   {
     Piece p;
-    auto add = [&](int pitch, double on, double off) {
-      Note n;
-      n.pitch = pitch;
-      n.onsetSec = on;
-      n.offsetSec = off;
-      n.hand = Hand::Left;
-      p.notes.push_back(n);
-    };
+    auto add = [&](int pitch, double on, double off) { test::addNote(p, pitch, on, off, Hand::Left); };
     add(56, 0.0, 0.39);
     for (double on : {0.394, 0.789}) {
       for (int pitch : {49, 52, 54, 58}) add(pitch, on, on + 0.39);
@@ -348,14 +341,7 @@ TEST(Planner, ChordFingersLeaveTheFingersBetweenThemRoom) {
   }
   {
     Piece p;
-    for (int pitch : {51, 54, 56}) {
-      Note n;
-      n.pitch = pitch;
-      n.onsetSec = 0.0;
-      n.offsetSec = 0.4;
-      n.hand = Hand::Left;
-      p.notes.push_back(n);
-    }
+    for (int pitch : {51, 54, 56}) test::addNote(p, pitch, 0.0, 0.4, Hand::Left);
     const PlanResult r = planFingering(p, kb, defaultHandModel());
     // Not 5-4-2: the ring finger on F#3 a whole tone from the index's Ab3.
     EXPECT_FALSE(r.finger[1] == 4 && r.finger[2] == 2) << r.finger[0] << r.finger[1] << r.finger[2];
@@ -365,14 +351,7 @@ TEST(Planner, ChordFingersLeaveTheFingersBetweenThemRoom) {
     // to E3 and E2. Not thumb and little finger on the whole tone, which would leave the three
     // fingers between them no room (the thumb slips under the index finger only).
     Piece p;
-    auto add = [&](int pitch, double on, double off) {
-      Note n;
-      n.pitch = pitch;
-      n.onsetSec = on;
-      n.offsetSec = off;
-      n.hand = Hand::Left;
-      p.notes.push_back(n);
-    };
+    auto add = [&](int pitch, double on, double off) { test::addNote(p, pitch, on, off, Hand::Left); };
     add(40, 0.0, 0.386);
     add(74, 0.766, 1.145);
     add(76, 0.766, 1.145);

@@ -106,6 +106,30 @@ class LiveJack : public ::testing::Test {
     c.usbHotplug = false;
     return c;
   }
+  static LiveInputConfig listening(const std::string& client) {
+    LiveInputConfig c = jackInput(client);
+    c.listen = true;  // `send` connects to us
+    return c;
+  }
+  // A LiveInput listening as `client`, its ring and the consumer that drains it.
+  struct Listener {
+    explicit Listener(const std::string& client) : input(ring, listening(client)), consumer(input, ring) {}
+    EventRing ring{8192};
+    LiveInput input;
+    Consumer consumer;
+  };
+  // Starts `l` and plays `file` into it with `kenban send` (and `more` arguments), draining until
+  // send has ended (within `limit`) and `settle` after; send must exit with status 0.
+  void sendInto(Listener& l, const std::string& client, const fs::path& file, const std::vector<std::string>& more,
+                std::chrono::milliseconds limit, std::chrono::milliseconds settle, test::ChildProcess& send) {
+    ASSERT_TRUE(l.input.start(LiveInput::nowNs()));
+    std::vector<std::string> args{kenbanExe(), "send", file.string(), "--port", client, "--api", "jack"};
+    args.insert(args.end(), more.begin(), more.end());
+    ASSERT_TRUE(send.start(args, dir_ / "send.out"));
+    ASSERT_TRUE(l.consumer.runUntil([&] { return !send.running(); }, limit)) << send.output();
+    l.consumer.runFor(settle);
+    ASSERT_EQ(send.wait(0ms), 0) << send.output();
+  }
 
   test::JackServer server_;
   fs::path dir_;
@@ -114,20 +138,11 @@ class LiveJack : public ::testing::Test {
 // --- a generated file, at speed 1: every message, in order, with its timing -------------------------
 TEST_F(LiveJack, SendPlaysAFileIntoLiveInputWithItsTiming) {
   const std::vector<test::FileMessage> file = test::writeGeneratedSmf(dir_ / "generated.mid", 50);
-  EventRing ring(8192);
-  LiveInputConfig cfg = jackInput("kenban-live");
-  cfg.listen = true;  // `send` connects to us
-  LiveInput input(ring, cfg);
-  ASSERT_TRUE(input.start(LiveInput::nowNs()));
-  Consumer consumer(input, ring);
-
+  Listener l("kenban-live");
+  LiveInput& input = l.input;
+  const Consumer& consumer = l.consumer;
   test::ChildProcess send;
-  ASSERT_TRUE(send.start(
-      {kenbanExe(), "send", (dir_ / "generated.mid").string(), "--port", "kenban-live", "--api", "jack"},
-      dir_ / "send.out"));
-  ASSERT_TRUE(consumer.runUntil([&] { return !send.running(); }, 30s)) << send.output();
-  consumer.runFor(100ms);
-  ASSERT_EQ(send.wait(0ms), 0) << send.output();
+  ASSERT_NO_FATAL_FAILURE(sendInto(l, "kenban-live", dir_ / "generated.mid", {}, 30s, 100ms, send));
   EXPECT_NE(send.output().find("kenban-live:in"), std::string::npos) << send.output();
 
   ASSERT_EQ(consumer.got.size(), file.size()) << send.output();
@@ -195,21 +210,13 @@ TEST_F(LiveJack, SendPlaysThePianistsPartUnlessAskedForTheAccompaniment) {
   }
 
   for (const bool all : {false, true}) {
-    EventRing ring(8192);
-    LiveInputConfig cfg = jackInput("kenban-live");
-    cfg.listen = true;
-    LiveInput input(ring, cfg);
-    ASSERT_TRUE(input.start(LiveInput::nowNs()));
-    Consumer consumer(input, ring);
-    std::vector<std::string> args{kenbanExe(), "send", (dir_ / "band.mid").string(), "--port", "kenban-live", "--api", "jack"};
-    if (all) args.push_back("--with-accompaniment");
+    Listener l("kenban-live");
     test::ChildProcess send;
-    ASSERT_TRUE(send.start(args, dir_ / "send.out"));
-    ASSERT_TRUE(consumer.runUntil([&] { return !send.running(); }, 30s)) << send.output();
-    consumer.runFor(100ms);
-    ASSERT_EQ(send.wait(0ms), 0) << send.output();
+    ASSERT_NO_FATAL_FAILURE(sendInto(l, "kenban-live", dir_ / "band.mid",
+                                     all ? std::vector<std::string>{"--with-accompaniment"} : std::vector<std::string>{},
+                                     30s, 100ms, send));
     int notes = 0, drums = 0;
-    for (const MidiEvent& e : consumer.got) {
+    for (const MidiEvent& e : l.consumer.got) {
       if (!e.isNoteOn()) continue;
       ++notes;
       drums += (e.bytes[0] & 0x0F) == 9;
@@ -217,7 +224,7 @@ TEST_F(LiveJack, SendPlaysThePianistsPartUnlessAskedForTheAccompaniment) {
     EXPECT_EQ(notes, all ? 13 : 8) << send.output();
     EXPECT_EQ(drums, all ? 1 : 0);
     EXPECT_EQ(send.output().find("its accompaniment (5 notes) left out") != std::string::npos, !all) << send.output();
-    input.stop();
+    l.input.stop();
   }
 }
 
@@ -232,19 +239,11 @@ TEST_F(LiveJack, ABurstOfAThousandNotesASecondForTenSecondsLosesNothing) {
   ASSERT_EQ(fileNoteOns, 12600u);
   ASSERT_GE(fileNoteOns / spanSec, 950.0);
   ASSERT_GE(spanSec, 10.0);
-  EventRing ring(8192);
-  LiveInputConfig cfg = jackInput("kenban-burst");
-  cfg.listen = true;
-  LiveInput input(ring, cfg);
-  ASSERT_TRUE(input.start(LiveInput::nowNs()));
-  Consumer consumer(input, ring);
+  Listener l("kenban-burst");
+  const LiveInput& input = l.input;
+  const Consumer& consumer = l.consumer;
   test::ChildProcess send;
-  ASSERT_TRUE(send.start(
-      {kenbanExe(), "send", (dir_ / "burst.mid").string(), "--port", "kenban-burst", "--api", "jack"},
-      dir_ / "send.out"));
-  ASSERT_TRUE(consumer.runUntil([&] { return !send.running(); }, 60s)) << send.output();
-  consumer.runFor(200ms);
-  ASSERT_EQ(send.wait(0ms), 0) << send.output();
+  ASSERT_NO_FATAL_FAILURE(sendInto(l, "kenban-burst", dir_ / "burst.mid", {}, 60s, 200ms, send));
   std::cout << "[ measured ] burst: " << fileNoteOns << " notes over " << spanSec << " s ("
             << fileNoteOns / spanSec << " a second), " << consumer.noteOns() << " note-ons and "
             << consumer.got.size() << " of " << file.size() << " messages received, ring overflow "
@@ -375,19 +374,10 @@ TEST_F(LiveJack, SendPlaysACorpusFileFastFromAnOffset) {
                    [](const On& a, const On& b) { return a.timeSec < b.timeSec; });
   ASSERT_GT(expected.size(), 50u);
 
-  EventRing ring(8192);
-  LiveInputConfig cfg = jackInput("kenban-live");
-  cfg.listen = true;
-  LiveInput input(ring, cfg);
-  ASSERT_TRUE(input.start(LiveInput::nowNs()));
-  Consumer consumer(input, ring);
+  Listener l("kenban-live");
+  const Consumer& consumer = l.consumer;
   test::ChildProcess send;
-  ASSERT_TRUE(send.start({kenbanExe(), "send", path.string(), "--port", "kenban-live", "--api", "jack",
-                          "--speed", "6", "--from", "50"},
-                         dir_ / "send.out"));
-  ASSERT_TRUE(consumer.runUntil([&] { return !send.running(); }, 30s)) << send.output();
-  consumer.runFor(100ms);
-  ASSERT_EQ(send.wait(0ms), 0) << send.output();
+  ASSERT_NO_FATAL_FAILURE(sendInto(l, "kenban-live", path, {"--speed", "6", "--from", "50"}, 30s, 100ms, send));
 
   std::vector<const MidiEvent*> ons;
   int offs = 0;
