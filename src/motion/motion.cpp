@@ -1242,6 +1242,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         };
         double lastT = on;
         glm::dvec3 last = wristAt(on);
+        double quietT = on;  // the last check skipped: the wrist had hardly moved since lastT
         // The key let go at time `at` (not before minPressSec after the strike).
         auto letGo = [&](double at) {
           const double letGoAt = std::max(on + minPress, at);
@@ -1266,7 +1267,19 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           // (Twice as often just after the strike, within twice minPressSec, where the key is
           // to be fully down: the pad sags between keyframes as the wrist moves on.)
           const double moveMm = t < on + 2 * minPress ? 0.5 * cfg.holdMoveMm : cfg.holdMoveMm;
-          if (!endCheck && t - lastT < cfg.holdStepSec && glm::length(now - last) < moveMm) continue;
+          if (!endCheck && t - lastT < cfg.holdStepSec && glm::length(now - last) < moveMm) {
+            quietT = t;
+            continue;
+          }
+          // Where the wrist sets off after a quiet while, the posture at the last quiet check is a
+          // hold keyframe too: else the joints would ease toward the posture for the moved wrist
+          // all that while, the wrist still, and carry the pad off its key before the hand moves.
+          if (quietT > lastT + 0.004 && t - quietT >= 0.004) {
+            double e = 0.0;
+            holdKeys.push_back(solveAt(quietT, holdAt.back().second, e));
+            lastT = quietT;
+            last = wristAt(quietT);
+          }
           if (endCheck && t - lastT < 0.002) break;
           // A thumb lets its key go where the hand sets off across the keys faster than
           // thumbLetGoMps (after its first moments): the hand is on its way elsewhere, and the

@@ -849,6 +849,25 @@ TEST(Motion, AFingerComingDownBesideABlackKeyStaysOutOfIt) {
   expectPlayedCleanly(r);
 }
 
+// bach_846.mid (piano-midi.de), 197.0 to 201.5 s (shifted by 196.5 s), right hand: the little
+// finger holds E5 while the hand stays still for a while, then leaps up for C5-F5 (1-3). Its hold
+// keyframes were the last before the wrist set off and the one where it let go; eased between
+// them, the joints moved toward the leaping wrist's posture while the wrist was still, and the
+// pad slid off E5 into D5. A hold keyframe now marks where the wrist still was quiet.
+TEST(Motion, AHeldFingerStaysOnItsKeyUntilTheWristSetsOff) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {67, 0.693681, 1.865982, 2}, {76, 0.931776, 1.169871, 5}, {74, 1.169871, 1.398879, 4},
+      {65, 1.398879, 1.513383, 1}, {72, 1.398879, 1.627887, 3}, {71, 1.627887, 1.865982, 2},
+      {69, 1.865982, 2.104077, 1}, {72, 1.865982, 2.104077, 3}, {67, 2.104077, 2.595881, 1},
+      {70, 2.104077, 2.595881, 2}, {74, 2.104077, 2.349979, 4}, {76, 2.349979, 2.595881, 5},
+      {72, 2.595881, 3.579488, 1}, {77, 2.595881, 2.841782, 3}, {79, 2.841782, 3.087684, 4},
+      {81, 3.087684, 3.333586, 5}, {79, 3.333586, 3.579488, 4}, {74, 3.579488, 4.030307, 2},
+      {77, 3.579488, 3.825389, 4}, {76, 3.825389, 4.071291, 3}, {67, 4.071291, 4.551291, 1},
+      {74, 4.071291, 4.311291, 5}, {72, 4.311291, 4.551291, 4}, {62, 4.551291, 5.526901, 1},
+      {67, 4.551291, 6.014706, 2}, {71, 4.551291, 5.526901, 3}});
+  expectPlayedCleanly(r);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
