@@ -493,7 +493,7 @@ template <class Own>
 void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, HandPose& p,
                       const std::array<bool, kFingers>& pinned, const std::array<float, kFingers>& freedom,
                       const Own& own, const HandGeometry* known = nullptr,
-                      std::array<bool, kFingers>* holdingOut = nullptr) {
+                      std::array<bool, kFingers>* lowOut = nullptr) {
   constexpr double kGapMm = 0.3, kAboveMm = 0.3, kUnderMarginMm = 0.5;
   const double highest = kb.config().blackHeightMm + kAboveMm;
   // Whether finger f's pad is below the top of a key it is not playing.
@@ -519,9 +519,12 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
   // A finger whose key is down but whose pad is on another key (the hand moving under it between
   // keyframes) is not holding its key: it lifts off the other one like a free finger.
   HandGeometry g = known ? *known : forwardKinematics(hand, side, p);
-  std::array<bool, kFingers> holding = pinned;
-  for (int f = 0; f < kFingers; ++f) holding[f] = holding[f] && !lowOnOther(g, f);
-  if (holdingOut) *holdingOut = holding;
+  std::array<bool, kFingers> holding = pinned, low{};
+  for (int f = 0; f < kFingers; ++f) {
+    low[f] = lowOnOther(g, f);
+    holding[f] = holding[f] && !low[f];
+  }
+  if (lowOut) *lowOut = low;
   // Most frames have no trouble at all: each pair is measured once to tell.
   auto allClear = [&]() {
     for (int f = 0; f < kFingers; ++f) {
@@ -1706,13 +1709,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (int f = 0; f < kFingers; ++f) freeAt[fi][f] = static_cast<float>(freedom[f]);
       gapAt[fi] = fade;
       HandPose q = p;
-      std::array<bool, kFingers> holding{};
-      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, &g, &holding);
-      // A finger whose key is down but whose pad the hand has carried onto another key is not
-      // holding its key: its correction (lifting it off the other key) is not faded out as
-      // its own key's press would fade it.
+      std::array<bool, kFingers> low{};
+      clearFreeFingers(hand, side, kb, q, pinned, freeAt[fi], own, &g, &low);
+      // A finger whose pad is below the top of a key it is not playing (its own key down and the
+      // pad carried onto another by the hand, or its key just let go and the pad carried there
+      // before it is up) is lifted off that key in full: its correction is not faded out as its
+      // own key's press or release would fade it.
       for (int f = 0; f < kFingers; ++f) {
-        if (pinned[f] && !holding[f]) gapAt[fi][f] = 1e3f;
+        if (low[f]) gapAt[fi][f] = 1e3f;
       }
       Corr c{};
       if (correctionOf(hand, p, q, c)) corrs.push_back({fi, c});

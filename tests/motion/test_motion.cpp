@@ -868,6 +868,34 @@ TEST(Motion, AHeldFingerStaysOnItsKeyUntilTheWristSetsOff) {
   expectPlayedCleanly(r);
 }
 
+// A finger let go as the hand moves on, and carried onto the next key before it is up, is lifted
+// off that key at once; before, its lift faded in over the moments after its release as it does
+// near a press, and the pad stayed below the next key's top. Two passages:
+// - the menuet (piano-midi.de), 150 to 152 s (shifted by 149.5 s), right hand: chords down the
+//   keys, the middle finger carried onto Eb4;
+// - prelude.mid (piano-midi.de), 171.5 to 174.5 s (shifted by 171 s), left hand: octaves leaping
+//   up, the ring finger carried onto A1.
+TEST(Motion, AFingerLetGoIsLiftedOffTheKeysTheHandCarriesItOnto) {
+  {
+    const auto [m, r] = planNotes(Hand::Right, {
+        {60, 0.544175, 0.688702, 1}, {63, 0.544175, 0.688702, 3}, {67, 0.544175, 0.688702, 5},
+        {62, 0.736878, 1.134493, 2}, {66, 0.736878, 1.134493, 4}, {60, 1.134493, 1.547830, 1},
+        {63, 1.134493, 1.547830, 2}, {69, 1.134493, 1.547830, 5}, {59, 1.547830, 1.961167, 1},
+        {62, 1.547830, 1.961167, 3}, {67, 1.547830, 1.961167, 5}, {57, 1.961167, 2.161247, 1},
+        {62, 1.961167, 2.161247, 2}, {66, 1.961167, 2.161247, 4}, {67, 2.161247, 2.361327, 5},
+        {55, 2.361327, 2.730266, 1}, {62, 2.361327, 2.730266, 2}, {64, 2.361327, 2.730266, 3}});
+    expectPlayedCleanly(r);
+  }
+  {
+    const auto [m, r] = planNotes(Hand::Left, {
+        {62, 0.633995, 0.778698, 3}, {58, 0.778698, 1.376314, 5}, {62, 1.077414, 1.376314, 4},
+        {31, 1.376314, 1.976772, 4}, {43, 1.376314, 1.976772, 1}, {36, 1.976772, 2.562151, 5},
+        {48, 1.976772, 2.562151, 1}, {43, 2.562151, 3.157202, 5}, {55, 2.562151, 3.157202, 1},
+        {48, 3.157202, 3.765014, 5}, {60, 3.157202, 3.765014, 1}});
+    expectPlayedCleanly(r);
+  }
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
