@@ -567,6 +567,12 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
       if (o == kFingers) {
         add(0.0, -45.0, 0.0);
         add(0.0, -45.0, -40.0);
+        // A thumb lifted straight up may rise into the index finger over it: it turns away from
+        // the hand as it lifts, or only turns.
+        if (f == 0) {
+          add(30.0, -45.0, 0.0);
+          add(30.0, 0.0, 0.0);
+        }
       } else if (f == 0) {
         // The thumb passes under: it turns aside below the finger over it, and lifts only
         // where that does not clear it (lifting takes it up into the finger).

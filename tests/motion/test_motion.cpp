@@ -896,6 +896,26 @@ TEST(Motion, AFingerLetGoIsLiftedOffTheKeysTheHandCarriesItOnto) {
   }
 }
 
+// prelude.mid (piano-midi.de), 36 to 42 s (shifted by 35.5 s), right hand: the thumb lets go of
+// D4 as the hand leaps down for Bb3, and the hand carries it over C4 before it is up. Lifted
+// straight up off C4 it would rise into the index finger over it, so it was left there; it now
+// turns away from the hand as it lifts.
+TEST(Motion, ALetGoThumbUnderTheIndexTurnsAwayAsItLiftsOffAKey) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {82, 0.528618, 0.686513, 4}, {81, 0.686513, 0.844407, 3}, {79, 0.844407, 1.329160, 2},
+      {77, 1.329160, 1.487054, 1}, {79, 1.487054, 1.641694, 3}, {81, 1.641694, 1.796333, 5},
+      {70, 1.796333, 2.448584, 1}, {76, 1.796333, 2.118913, 3}, {74, 2.118913, 2.448584, 2},
+      {65, 2.448584, 3.433317, 1}, {72, 2.791441, 3.117528, 5}, {70, 3.117528, 3.275423, 4},
+      {69, 3.275423, 3.433317, 3}, {62, 3.433317, 4.073408, 1}, {67, 3.433317, 3.591212, 3},
+      {65, 3.591212, 3.749107, 2}, {67, 3.749107, 3.902953, 3}, {69, 3.902953, 4.044998, 5},
+      {58, 4.073408, 5.046437, 1}, {64, 4.073408, 4.367525, 4}, {62, 4.394263, 4.693176, 3},
+      {65, 4.720350, 4.992089, 5}, {52, 5.372524, 5.545935, 1}, {57, 5.372524, 5.545935, 3},
+      {60, 5.372524, 5.545935, 5}, {50, 5.719345, 5.892756, 1}, {53, 5.719345, 5.892756, 2},
+      {57, 5.719345, 5.892756, 4}, {52, 6.066166, 6.239577, 1}, {55, 6.066166, 6.239577, 3},
+      {60, 6.066166, 6.239577, 5}});
+  expectPlayedCleanly(r);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
