@@ -29,7 +29,9 @@
 //   hand sets off across the keys faster than thumbLetGoMps.
 // - Last, clearFreeFingers moves each finger that is not holding a key down by the least amount
 //   that clears it of other keys and fingers (a thumb under a finger with room above it, as the
-//   check allows, is left there); those corrections are eased in time (C1).
+//   check allows, is left there); those corrections are eased in time (C1). Contacts left after
+//   that get one more small move of the free fingers (at most polishMaxDeg a joint), eased over
+//   polishSec.
 #include "motion/motion.h"
 
 #include <algorithm>
@@ -38,6 +40,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <map>
 #include <optional>
 #include <cstdlib>
 #include <cstdio>
@@ -1783,6 +1786,60 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         HandPose q = p;
         clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
         anyCorr = correctionOf(hand, p, q, corr[i]) || anyCorr;
+      }
+    }
+    // Contacts left by the eased rounds (a correction that made another, or eased too thin): each
+    // such frame's free fingers move by clearFreeFingers' least amount where no joint moves more
+    // than polishMaxDeg, in full at the frame and eased out over polishSec either side (the
+    // largest share of any such fix, per joint). Twice, for the contacts the first makes.
+    const long polishRad = static_cast<long>(std::ceil(cfg.polishSec * out.fps - 1e-9));
+    using Fix = std::array<std::array<double, kJoints>, kFingers>;
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<std::pair<long, Fix>> fixes;
+      for (long i = 0; i < n; ++i) {
+        const std::size_t fi = static_cast<std::size_t>(a + i);
+        const double t = out.frameTimes[fi];
+        auto own = [&](int f, int key) { return ownAt(f, key, t); };
+        const HandPose p = HandPose::fromParams(hm.frames[fi]);
+        HandPose q = p;
+        clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
+        Fix d{};
+        double most = 0.0;
+        for (int f = 0; f < kFingers; ++f) {
+          for (int j = 0; j < kJoints; ++j) {
+            d[f][j] = q.jointDeg[f][j] - p.jointDeg[f][j];
+            most = std::max(most, std::abs(d[f][j]));
+          }
+        }
+        if (most > 0.0 && most <= cfg.polishMaxDeg) fixes.push_back({a + i, d});
+      }
+      if (fixes.empty()) break;
+      std::map<long, Fix> add;
+      for (const auto& [k, d] : fixes) {
+        for (long o = -polishRad; o <= polishRad; ++o) {
+          const long kk = k + o;
+          if (kk < 0 || kk >= static_cast<long>(nf)) continue;
+          const double share = ease(1.0 - static_cast<double>(std::abs(o)) / static_cast<double>(polishRad + 1));
+          Fix& slot = add[kk];
+          for (int f = 0; f < kFingers; ++f) {
+            for (int j = 0; j < kJoints; ++j) {
+              const double v = share * d[f][j];
+              if (std::abs(v) > std::abs(slot[f][j])) slot[f][j] = v;
+            }
+          }
+        }
+      }
+      for (const auto& [kk, d] : add) {
+        HandPose p = HandPose::fromParams(hm.frames[static_cast<std::size_t>(kk)]);
+        for (int f = 0; f < kFingers; ++f) {
+          // (Faded out near the finger's own press, as the rounds' corrections are.)
+          const double fade = ease(gapAt[static_cast<std::size_t>(kk)][f] / cfg.clearFadeSec);
+          for (int j = 0; j < kJoints; ++j) {
+            const JointRange& r = hand.jointLimits[f][j];
+            p.jointDeg[f][j] = std::clamp(p.jointDeg[f][j] + fade * d[f][j], r.minDeg, r.maxDeg);
+          }
+        }
+        hm.frames[static_cast<std::size_t>(kk)] = p.toParams();
       }
     }
   }

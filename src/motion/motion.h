@@ -138,6 +138,10 @@ struct MotionConfig {
   // (and longer for a large correction: no joint fades faster than clearFadeDegPerSec).
   double clearFadeSec = 0.006;
   double clearFadeDegPerSec = 1200.0;
+  // Contacts the eased corrections leave are cleared by a last small move of the free fingers
+  // (no joint more than polishMaxDeg), eased in and out over polishSec either side.
+  double polishSec = 0.017;
+  double polishMaxDeg = 4.0;
   DepthModel depth;
 };
 

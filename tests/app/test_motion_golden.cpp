@@ -182,12 +182,12 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               "collisions %ld (thumb-under contacts %ld), accidental %ld, peak hand speed %.2f m/s\n",
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
-  // Every note is struck: key-press accuracy 100 %. Guards against losing ground on the rest
-  // (the figures of this version: 19 colliding finger pairs x frames, 5 accidental presses,
-  // out of about 410,000 frames; peak hand speed 8.1 m/s).
+  // Every note is struck: key-press accuracy 100 %, and no finger presses a key it is not
+  // playing. Guards against losing ground on the rest (the figures of this version: 12 colliding
+  // finger pairs x frames out of about 410,000 frames; peak hand speed 8.1 m/s).
   EXPECT_EQ(accurate, notes);
-  EXPECT_LE(collisions, 30);
-  EXPECT_LE(accidental, 10);
+  EXPECT_LE(collisions, 16);
+  EXPECT_EQ(accidental, 0);
   EXPECT_LE(peak, 12.0);
 }
 
@@ -307,6 +307,8 @@ TEST(MotionCheck, AChildsHandPlaysTheBeginnerPieces) {
     // (05-ChordOfFMajor: the ring finger's pad, let go of A3 as the hand moves on, was drawn
     // back under B-flat's top by the lift that clears it off its key.)
     EXPECT_EQ(r.accidentalPresses, 0) << e.path() << (r.accidentalExamples.empty() ? "" : ": " + r.accidentalExamples[0]);
+    // (02-ChordOfCMajor: two free fingers 0.02 mm into each other, left by the eased corrections.)
+    EXPECT_EQ(r.collisions, 0) << e.path() << (r.collisionExamples.empty() ? "" : ": " + r.collisionExamples[0]);
   }
   EXPECT_EQ(files, 6);
 }

@@ -916,6 +916,34 @@ TEST(Motion, ALetGoThumbUnderTheIndexTurnsAwayAsItLiftsOffAKey) {
   expectPlayedCleanly(r);
 }
 
+// Contacts the eased corrections leave (one correction making another, or eased too thin) are
+// cleared by a last small move of the free fingers. Two passages where they were left:
+// - bach_846.mid (piano-midi.de), 138 to 142 s (shifted by 137.5 s), left hand: the index and
+//   middle fingers touched as the thumb took E3 after the ring finger's F3;
+// - bach_850.mid (piano-midi.de), 121.5 to 124.5 s (shifted by 121 s), right hand: the thumb,
+//   let go of E5 and gliding back under the index finger, dipped into B4.
+TEST(Motion, ContactsTheEasedCorrectionsLeaveAreClearedByALastSmallMove) {
+  {
+    const auto [m, r] = planNotes(Hand::Left, {
+        {50, 0.572495, 1.016043, 5}, {57, 0.814430, 1.056366, 2}, {55, 1.056366, 1.765027, 3},
+        {59, 1.056366, 1.292586, 1}, {60, 1.292586, 1.528807, 2}, {62, 1.528807, 2.452376, 1},
+        {57, 1.765027, 2.001248, 2}, {55, 2.001248, 2.226812, 3}, {53, 2.226812, 2.452376, 4},
+        {52, 2.452376, 2.629541, 5}, {55, 2.452376, 3.397258, 3}, {53, 2.688596, 2.924817, 4},
+        {52, 2.924817, 3.161037, 1}, {50, 3.161037, 3.397258, 2}, {48, 3.397258, 3.574423, 3},
+        {50, 3.633478, 3.869699, 2}, {48, 3.869699, 4.111634, 3}, {55, 3.869699, 4.353570, 1},
+        {47, 4.111634, 4.353570, 4}, {45, 4.353570, 4.786641, 5}, {57, 4.353570, 4.826011, 1}});
+    expectPlayedCleanly(r);
+  }
+  {
+    const auto [m, r] = planNotes(Hand::Right, {
+        {66, 0.747010, 3.747010, 1}, {69, 0.747010, 3.747010, 2}, {75, 1.497010, 1.747010, 4},
+        {76, 1.747010, 2.497010, 1}, {78, 2.497010, 2.747010, 5}, {71, 2.747010, 3.497010, 1},
+        {72, 3.497010, 3.622010, 5}});
+    EXPECT_EQ(r.notesAccurate, r.notes);
+    EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
+  }
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
