@@ -91,6 +91,7 @@ struct Keyframe {
 struct Stroke {
   std::vector<Keyframe> keys;  // first and last have offset 0
   std::vector<std::pair<double, double>> down;  // [touch, release] of each of its keys
+  std::vector<std::pair<double, double>> glides;  // [release, end] of a thumb going back under
 };
 
 // A hand's wrist path and the smooth signals the postures depend on.
@@ -1465,6 +1466,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       if (passUnder) {
+        s.glides.push_back({off, end});
         const glm::dvec3 low(lastHeld.x, passUnder->y, passUnder->z);
         if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, low, err), false);
         const double glideAt = lift + 0.5 * (end - lift);
@@ -1573,6 +1575,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // while its key is down, rising smoothly to 1 over collisionFreeSec before and after.
     std::array<double, kFingers> freedom{};
     std::array<float, kFingers> fade{};  // time to the finger's key going down, or up (s)
+    std::array<bool, kFingers> gliding{};  // a thumb going back under a crossing finger
     for (int f = 0; f < kFingers; ++f) {
       liftWeight[f] = 1.0;
       freedom[f] = 1.0;
@@ -1585,6 +1588,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       {
         double gap = std::numeric_limits<double>::infinity();
         for (const auto& [d0, d1] : st[c].down) gap = std::min(gap, t < d0 ? d0 - t : (t > d1 ? t - d1 : 0.0));
+        for (const auto& [g0, g1] : st[c].glides) gliding[f] = gliding[f] || (t >= g0 && t <= g1);
         freedom[f] = ease(gap / cfg.collisionFreeSec);
         fade[f] = static_cast<float>(std::min(gap, 1e3));
       }
@@ -1640,7 +1644,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // sweep low over other keys.
       // (And one whose pad strays off its own key: see offKeyRampMm.)
       const glm::dvec3 pad = g.fingers[f].padMm;
-      double weight = std::max(liftWeight[f], freedom[f]);
+      // (Not a thumb going back under a crossing finger by its freedom: its keyframes keep it
+      // low along the keys, and lifted at its base it would rise into the finger over it.)
+      double weight = gliding[f] ? liftWeight[f] : std::max(liftWeight[f], freedom[f]);
       if (weight < 1.0) {
         const double off = offOwnKeyMm(f, pad, t);
         if (off < std::numeric_limits<double>::infinity()) weight = 1.0 - (1.0 - weight) * (1.0 - ease((off + cfg.offKeyInsideMm) / cfg.offKeyRampMm));  // a smooth max

@@ -922,6 +922,10 @@ TEST(Motion, ALetGoThumbUnderTheIndexTurnsAwayAsItLiftsOffAKey) {
 //   middle fingers touched as the thumb took E3 after the ring finger's F3;
 // - bach_850.mid (piano-midi.de), 121.5 to 124.5 s (shifted by 121 s), right hand: the thumb,
 //   let go of E5 and gliding back under the index finger, dipped into B4.
+const std::vector<std::array<double, 4>> kBach850ThumbGlide = {
+    {66, 0.747010, 3.747010, 1}, {69, 0.747010, 3.747010, 2}, {75, 1.497010, 1.747010, 4},
+    {76, 1.747010, 2.497010, 1}, {78, 2.497010, 2.747010, 5}, {71, 2.747010, 3.497010, 1},
+    {72, 3.497010, 3.622010, 5}};
 TEST(Motion, ContactsTheEasedCorrectionsLeaveAreClearedByALastSmallMove) {
   {
     const auto [m, r] = planNotes(Hand::Left, {
@@ -935,13 +939,18 @@ TEST(Motion, ContactsTheEasedCorrectionsLeaveAreClearedByALastSmallMove) {
     expectPlayedCleanly(r);
   }
   {
-    const auto [m, r] = planNotes(Hand::Right, {
-        {66, 0.747010, 3.747010, 1}, {69, 0.747010, 3.747010, 2}, {75, 1.497010, 1.747010, 4},
-        {76, 1.747010, 2.497010, 1}, {78, 2.497010, 2.747010, 5}, {71, 2.747010, 3.497010, 1},
-        {72, 3.497010, 3.622010, 5}});
+    const auto [m, r] = planNotes(Hand::Right, kBach850ThumbGlide);
     EXPECT_EQ(r.notesAccurate, r.notes);
     EXPECT_EQ(r.accidentalPresses, 0) << (r.accidentalExamples.empty() ? "" : r.accidentalExamples[0]);
   }
+}
+
+// The same bach_850 passage: the thumb going back under the index finger glides low along the
+// keys as its keyframes put it. Lifted as other let-go fingers are, by how free it is, it was
+// raised at its base into the index finger over it.
+TEST(Motion, AThumbGoingBackUnderAFingerIsNotRaisedIntoIt) {
+  const auto [m, r] = planNotes(Hand::Right, kBach850ThumbGlide);
+  expectPlayedCleanly(r);
 }
 
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
