@@ -234,12 +234,16 @@ double transitionCost(const LineChord& a, const ChordState& sa, const LineChord&
   // A finger taken to another key while its note still sounds cuts that note short (not faded:
   // the note is as long at any tempo).
   double held = 0.0;
-  if (cfg.heldFinger > 0.0) {
+  if (cfg.heldFinger > 0.0 || cfg.heldCrossing > 0.0) {
     for (int i = 0; i < na; ++i) {
       const double cut = std::min(a.notes[i].offsetSec - b.onsetSec, cfg.heldFingerCapSec);
       if (cut <= 0.0) continue;
+      const int fa = sa.fingers[i];
       for (int j = 0; j < nb; ++j) {
-        if (sa.fingers[i] == sb.fingers[j] && a.notes[i].pitch != b.notes[j].pitch) held += cfg.heldFinger * cut;
+        const int fb = sb.fingers[j];
+        if (fa == fb && a.notes[i].pitch != b.notes[j].pitch) held += cfg.heldFinger * cut;
+        // (The thumb passes under the others, and they over it: that is no such crossing.)
+        if (fa > 1 && fb > 1 && fa != fb && (fb - fa) * (b.notes[j].uMm - a.notes[i].uMm) < 0.0) held += cfg.heldCrossing;
       }
     }
   }

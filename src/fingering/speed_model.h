@@ -92,6 +92,9 @@ struct SpeedCostConfig {
   // finger on it).
   double heldFinger = 0.0;
   double heldFingerCapSec = 1.0;
+  // Per finger (2..5) that goes to a key on the far side of a finger (2..5) still holding its
+  // note: one long finger crossing over or under another that is down.
+  double heldCrossing = 0.0;
 };
 
 // The defaults used when no file is given; identical to config/costs/speed.toml (tested).

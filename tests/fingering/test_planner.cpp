@@ -321,6 +321,38 @@ TEST(Planner, NoChordStateBreaksAHardSpanLimit) {
   }
 }
 
+// A long finger is not sent beyond another that still holds its note. Clair de lune
+// (piano-midi.de), 49.7 to 56 s, left hand: Bb2, then F3-Bb3-Eb4 held while Eb4 gives way to
+// Db4. The plan took Db4 with the ring finger over the middle finger's held Bb3 (the wrist dived
+// to reach it, and the free index folded into the middle finger); now the thumb, or a finger on
+// the thumb's side of those holding, takes it.
+TEST(Planner, ALongFingerIsNotSentBeyondAnotherThatHoldsItsNote) {
+  const Keyboard kb;
+  Piece p;
+  auto add = [&](int pitch, double on, double off) { test::addNote(p, pitch, on, off, Hand::Left); };
+  add(46, 0.075, 2.682);
+  add(53, 0.486, 4.514);
+  add(58, 0.486, 4.514);
+  add(63, 0.486, 1.991);
+  add(61, 1.991, 4.514);
+  // (What follows, which the plan looks ahead to: Eb1-Eb2, then chords up at Eb4-F#4-Bb4.)
+  add(27, 4.514, 6.965);
+  add(39, 4.514, 6.965);
+  add(65, 5.158, 6.965);
+  add(66, 5.158, 6.582);
+  add(70, 5.158, 6.582);
+  add(63, 6.200, 6.582);
+  add(66, 6.200, 6.933);
+  add(70, 6.200, 6.933);
+  const PlanResult r = planFingering(p, kb, defaultHandModel());
+  ASSERT_EQ(r.finger.size(), 13u);
+  const int f3 = r.finger[1], bb3 = r.finger[2], db4 = r.finger[4];
+  for (int held : {f3, bb3}) {
+    if (held == 1 || db4 == 1) continue;
+    EXPECT_LT(db4, held) << "Db4 with " << db4 << " beyond the held note's finger " << held;
+  }
+}
+
 // Chords whose close keys the plan gave to fingers with another between them, which no hand
 // fits between them (the middle finger folded under between 4 and 2 on a whole tone): Chopin's
 // op. 10 no. 3 (the score MIDI file of the ASAP performances, 51.8 s), the left hand's
