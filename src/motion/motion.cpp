@@ -21,7 +21,7 @@
 //   fingers (not the thumb) holding close keys together strike apart on them, as far apart as
 //   their knuckles where the keys allow, so that the fingers stay parallel instead of touching.
 // - Where the thumb and a finger cross (a finger over the held thumb, the thumb under a held
-//   finger), the one holding lets go legatoLiftSec before the other comes down; a thumb crossed
+//   finger), the one holding lets go crossingLiftSec before the other comes down; a thumb crossed
 //   over goes back under the finger low along the white keys' front.
 // - A held key is let go where the hand takes it from the finger, where the finger would touch
 //   a neighbour pressing the next key (both down, the neighbour coming down, or this finger on
@@ -1178,9 +1178,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const std::vector<int>& other = byFinger[g];
         auto it = std::upper_bound(other.begin(), other.end(), on,
                                    [&](double x, int j) { return x < piece.notes[j].onsetSec; });
-        // (Also a neighbour that presses just after this note ends, within legatoLiftSec: the
+        // (Also a neighbour that presses just after this note ends, within crossingLiftSec: the
         // finger is still near its key then, on its way up.)
-        for (; it != other.end() && piece.notes[*it].onsetSec < off + cfg.legatoLiftSec; ++it) {
+        for (; it != other.end() && piece.notes[*it].onsetSec < off + std::max(cfg.legatoLiftSec, cfg.crossingLiftSec); ++it) {
           const double onJ = piece.notes[*it].onsetSec;
           const HandPose q = poseAt(w, onJ, hand);
           // Whether the two fingers, their pads at these points (from where the hand is at the
@@ -1203,10 +1203,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           // the time the neighbour's goes down.
           // (Where the two cross, a finger coming down over the held thumb or the thumb passing
           // under the held finger, they pass within a few millimetres of each other on the way,
-          // wherever they end: this one always lets go legatoLiftSec before.)
-          double liftBy = cfg.legatoLiftSec;
+          // wherever they end: this one always lets go crossingLiftSec before.)
           const double towardThumb = (downG.x - downF.x) * (side == Hand::Right ? -1.0 : 1.0);
           const bool crossing = (f == 0 && towardThumb > 0.0) || (g == 0 && towardThumb < 0.0);
+          double liftBy = crossing ? cfg.crossingLiftSec : cfg.legatoLiftSec;
           if (!crossing && !touch(downF, downG) && !touch(downF, topG)) {
             if (!touch(topF, downG)) continue;
             liftBy = cfg.keyDownSec;

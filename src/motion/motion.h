@@ -44,8 +44,9 @@ struct MotionConfig {
   // release, when the finger is still on its way up) lets go this long before that onset; one
   // that would touch it only on its way up (its pad at its key top) has its key up by then
   // (keyDownSec before). Where the two cross (a finger over the held thumb, the thumb under a
-  // held finger) it always lets go legatoLiftSec before: they pass too close on the way.
-  double legatoLiftSec = 0.012;
+  // held finger) it always lets go crossingLiftSec before: they pass too close on the way.
+  double legatoLiftSec = 0.008;
+  double crossingLiftSec = 0.012;
   double legatoGapMm = 2.0;  // ... where they would come closer than this
   // A thumb let go after a finger crossed over it (that finger's key at least passUnderMinMm
   // further toward the thumb's side) slides back under it, passUnderBehindMm in front of its

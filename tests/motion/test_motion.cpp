@@ -688,6 +688,19 @@ TEST(Motion, AFingerThatWouldTouchItsNeighbourOnTheWayUpLetsGoAsTheNeighbourPres
   EXPECT_GE(framesPressed(m, Hand::Right, 2, 67, 0.5), static_cast<int>(want));
 }
 
+// A scale, as legato as the fingers allow: test_scales.xml (pianoplayer), 6.5 to 8.0 s (shifted
+// by 6 s), right hand, E4 to D5 with 3-1-2-3-4-1-2. The middle finger holds A4 into the ring
+// finger's B4; the two would touch with both keys down, so it lets go legatoLiftSec (8 ms) before,
+// less than a frame at 120 frames a second: A4 is down in every frame of its note. (It let go
+// 12 ms before, and lost the last frame.)
+TEST(Motion, AFingerHoldsItsKeyIntoItsNeighboursNoteAlmostToTheEnd) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {64, 0.50, 0.75, 3}, {65, 0.75, 1.00, 1}, {67, 1.00, 1.25, 2}, {69, 1.25, 1.50, 3},
+      {71, 1.50, 1.75, 4}, {72, 1.75, 2.00, 1}, {74, 2.00, 2.25, 2}});
+  expectPlayedCleanly(r);
+  EXPECT_EQ(framesPressed(m, Hand::Right, 3, 69, 0.5), 30);
+}
+
 // Menuet (piano-midi.de), 128.7 to 130.3 s, right hand, a run down with the thumb held under
 // it: the middle finger holds Eb5 into the index's D5. Both down they clear each other, but the
 // index, coming down onto D5 beside the black key, meets the middle finger still on it. The
@@ -811,7 +824,7 @@ TEST(MotionCheck, TheF1BoundCountsTheKeysAHandCanHold) {
 
 // Crossings: where a finger comes down over the held thumb, or the thumb passes under a held
 // finger, the two pass within millimetres of each other on the way, wherever they end; the one
-// holding lets go legatoLiftSec before. Before, both held on and touched as the other arrived.
+// holding lets go crossingLiftSec before. Before, both held on and touched as the other arrived.
 // mozart_sonfacile.mxl (pianoplayer), 108.0 to 109.2 s, right hand: the scale down G5 to F5 with
 // 2-1, then the middle finger over the thumb onto E5.
 TEST(Motion, TheThumbLetsGoAsAFingerCrossesOverIt) {
@@ -821,10 +834,10 @@ TEST(Motion, TheThumbLetsGoAsAFingerCrossesOverIt) {
       {77, 1.3125, 1.4375, 1}, {76, 1.4375, 1.5625, 3}, {77, 1.5625, 1.6875, 1},
       {79, 1.6875, 1.8125, 2}});
   expectPlayedCleanly(r);
-  // F5 (struck twice, 0.125 s each time) is held but for legatoLiftSec before E5, and a frame or
+  // F5 (struck twice, 0.125 s each time) is held but for crossingLiftSec before E5, and a frame or
   // two at its ends.
   const int f5 = framesPressed(m, Hand::Right, 1, 77, 0.5);
-  EXPECT_GE(f5, static_cast<int>((0.25 - MotionConfig{}.legatoLiftSec) * m.fps) - 3);
+  EXPECT_GE(f5, static_cast<int>((0.25 - MotionConfig{}.crossingLiftSec) * m.fps) - 3);
 }
 
 // The menuet (piano-midi.de), 22.8 to 24.8 s, right hand: the middle finger holds C4 for a second
