@@ -207,8 +207,11 @@ inline double pairBias(int a, double ua, bool blackA, int pa, int b, double ub, 
     if (up && b == 1 && blackB && !blackA) c += cfg.crossingWhiteToBlackThumb;
     if (!blackA && !blackB && std::abs(pb - pa) >= 2) c += cfg.crossingAcrossBlack;
   } else {
+    // (Beyond the two fingers' widest span no hand stretches: it is placed anew, as it is for the
+    // same finger on a new key, and that is all it costs at most.)
     const int lo = std::min(a, b) - 1, hi = std::max(a, b) - 1;
-    c += spanCost(lo, hi, d, hand, cfg);
+    const double span = spanCost(lo, hi, d, hand, cfg);
+    c += d > hand.spanMaxMm[lo][hi] ? std::min(span, cfg.sameFingerNewKey) : span;
   }
   return c;
 }

@@ -321,6 +321,25 @@ TEST(Planner, NoChordStateBreaksAHardSpanLimit) {
   }
 }
 
+// A run that ends before a leap ends on the finger at its end, as a teacher writes it:
+// test_scales_all_keys.xml (pianoplayer), the right hand's two octaves of C major up to C6, then
+// G major from G4. The top C6 was taken by the thumb: 5 then 1 an eleventh down was costed as a
+// stretch of the whole hand (far beyond its widest span), where the hand is simply placed anew,
+// as it is for the thumb taken on to G4.
+TEST(Planner, ARunEndsOnItsLastFingerBeforeALeap) {
+  const Keyboard kb;
+  Piece p;
+  double t = 0.0;
+  for (int pitch : {60, 62, 64, 65, 67, 69, 71, 72, 74, 76, 77, 79, 81, 83, 84, 67, 69, 71, 72, 74, 76, 78, 79}) {
+    test::addNote(p, pitch, t, t + 0.25, Hand::Right);
+    t += 0.25;
+  }
+  const PlanResult r = planFingering(p, kb, defaultHandModel());
+  EXPECT_EQ((std::vector<int>(r.finger.begin(), r.finger.begin() + 15)),
+            (std::vector<int>{1, 2, 3, 1, 2, 3, 4, 1, 2, 3, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(r.finger[15], 1);  // G4
+}
+
 // A long finger is not sent beyond another that still holds its note. Clair de lune
 // (piano-midi.de), 49.7 to 56 s, left hand: Bb2, then F3-Bb3-Eb4 held while Eb4 gives way to
 // Db4. The plan took Db4 with the ring finger over the middle finger's held Bb3 (the wrist dived
