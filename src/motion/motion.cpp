@@ -1178,8 +1178,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const std::vector<int>& other = byFinger[g];
         auto it = std::upper_bound(other.begin(), other.end(), on,
                                    [&](double x, int j) { return x < piece.notes[j].onsetSec; });
-        // (Also a neighbour that presses just after this note ends, within crossingLiftSec: the
-        // finger is still near its key then, on its way up.)
+        // (Also a neighbour that presses just after this note ends, within the longer of the two
+        // lifts, legatoLiftSec and crossingLiftSec: the finger is still near its key then, on its
+        // way up.)
         for (; it != other.end() && piece.notes[*it].onsetSec < off + std::max(cfg.legatoLiftSec, cfg.crossingLiftSec); ++it) {
           const double onJ = piece.notes[*it].onsetSec;
           const HandPose q = poseAt(w, onJ, hand);
@@ -1745,6 +1746,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   // Contacts left after that are those of fingers that press or release their keys against each
   // other: clearing them at once would put a jump in the motion, and the check reports them.
   if (corrs.empty()) return;
+  // Pose p of frame fi with its free fingers cleared (clearFreeFingers).
+  auto clearedAt = [&](std::size_t fi, const HandPose& p) {
+    const double t = out.frameTimes[fi];
+    auto own = [&](int f, int key) { return ownAt(f, key, t); };
+    HandPose q = p;
+    clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
+    return q;
+  };
   const long rad = std::max(1L, static_cast<long>(std::ceil(cfg.clearEaseSec * out.fps - 1e-9)));
   constexpr int kRounds = 3;
   // Each round spreads a correction 2 rad frames further: clusters of corrections closer than
@@ -1787,11 +1796,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (!moved) continue;
         hm.frames[fi] = p.toParams();
         if (round + 1 == kRounds) continue;
-        const double t = out.frameTimes[fi];
-        auto own = [&](int f, int key) { return ownAt(f, key, t); };
-        HandPose q = p;
-        clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
-        anyCorr = correctionOf(hand, p, q, corr[i]) || anyCorr;
+        anyCorr = correctionOf(hand, p, clearedAt(fi, p), corr[i]) || anyCorr;
       }
     }
     // Contacts left by the eased rounds (a correction that made another, or eased too thin): each
@@ -1804,11 +1809,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       std::vector<std::pair<long, Fix>> fixes;
       for (long i = 0; i < n; ++i) {
         const std::size_t fi = static_cast<std::size_t>(a + i);
-        const double t = out.frameTimes[fi];
-        auto own = [&](int f, int key) { return ownAt(f, key, t); };
         const HandPose p = HandPose::fromParams(hm.frames[fi]);
-        HandPose q = p;
-        clearFreeFingers(hand, side, kb, q, pinnedAt[fi], freeAt[fi], own);
+        const HandPose q = clearedAt(fi, p);
         Fix d{};
         double most = 0.0;
         for (int f = 0; f < kFingers; ++f) {
