@@ -8,7 +8,9 @@
 // - A stroke has the seed's four keyframes (start moving, pressed at the onset, pressed at the
 //   offset, back in the following posture) and two more inside it: over the key at strikeLiftMm
 //   shortly before the onset and shortly after the offset, so that the pad goes down onto its own
-//   key and comes up from it vertically instead of sweeping across neighbours; held keys get hold
+//   key and comes up from it vertically instead of sweeping across neighbours (between a release
+//   and the same finger striking the same key again, only as high as the time between allows,
+//   repeatHopMmPerSec: a quick repeat is a small hop); held keys get hold
 //   keyframes as the wrist moves. Where the eased path down to the key or up from it would pass
 //   below a neighbour's top (or reach its own key's edge below the black tops), one more half
 //   way puts the pad just above the black tops over its own point.
@@ -1158,6 +1160,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // following posture in between.
     Stroke s;
     bool chained = false;
+    int prevPitch = -1;    // the last note's key and release (for a key struck again)
+    double prevOff = 0.0;
     for (std::size_t k = 0; k < list.size(); ++k) {
       const int i = list[k];
       const Note& n = piece.notes[i];
@@ -1368,11 +1372,23 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const double lift = off + std::min(letGoEarly ? cfg.letGoLiftSec : 0.03, (end - off) * 0.4);
       // Over the key, clear of the black keys' tops where the strike point lies among them, so
       // that a pad coming down between two black keys does not dip into one on its way.
-      auto over = [&](const glm::dvec3& at) {
+      auto over = [&](const glm::dvec3& at, double liftMm) {
         const bool amongBlacks = at.y >= kb.config().blackFrontMm - 10.0;
-        return glm::dvec3(at.x, at.y, std::max(key.topZMm, amongBlacks ? kb.config().blackHeightMm : 0.0) + cfg.strikeLiftMm);
+        return glm::dvec3(at.x, at.y, std::max(key.topZMm, amongBlacks ? kb.config().blackHeightMm : 0.0) + liftMm);
       };
-      const glm::dvec3 above = over(pressed);
+      // A key struck again by the same finger soon after its release: the pad rises only as far
+      // as the time between allows (repeatHopMmPerSec), straight up and down over its own key,
+      // not to strikeLiftMm over the black tops: a quick repeat is a small hop, not a flick.
+      auto hopMm = [&](double gapSec) {
+        return std::min(cfg.strikeLiftMm, std::max(cfg.repeatHopMinMm, cfg.repeatHopMmPerSec * gapSec));
+      };
+      auto overOwn = [&](const glm::dvec3& at, double gapSec) {
+        const double h = hopMm(gapSec);
+        return h >= cfg.strikeLiftMm ? over(at, h) : glm::dvec3(at.x, at.y, key.topZMm + h);
+      };
+      const bool repeatFromPrev = chained && prevPitch == n.pitch;
+      const glm::dvec3 above = repeatFromPrev ? overOwn(pressed, on - prevOff) : over(pressed, cfg.strikeLiftMm);
+      const bool repeatNext = chainNext && k + 1 < list.size() && piece.notes[list[k + 1]].pitch == n.pitch;
 
       const auto& solve = solveAt;
       if (!chained) {
@@ -1473,7 +1489,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double glideAt = lift + 0.5 * (end - lift);
         if (glideAt > s.keys.back().t + 1e-9 && glideAt < end - 1e-9) push(solve(glideAt, *passUnder, err), false);
       } else if (lift > off + 1e-9 && lift < end - 1e-9) {
-        const Keyframe kLift = solve(lift, over(lastHeld), err);
+        const Keyframe kLift = solve(lift, repeatNext ? overOwn(lastHeld, nextOn - off) : over(lastHeld, cfg.strikeLiftMm), err);
         pushClear(kLift, lastHeld);
         push(kLift, false);
       }
@@ -1492,6 +1508,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // starts after that.)
       ownKeys[f].push_back({std::min(start, downFrom), std::max(end, off), n.pitch});
       chained = chainNext;
+      prevPitch = n.pitch;
+      prevOff = off;
       if (!chained) {
         Keyframe k1;
         k1.t = std::max(end, s.keys.back().t + kMinGapSec);

@@ -30,6 +30,11 @@ struct MotionConfig {
   double releaseSec = 0.08;
   // Where the finger starts its stroke: this far above the key's top, over the strike point.
   double strikeLiftMm = 12.0;
+  // ... except for a key struck again by the same finger soon after its release: the pad rises
+  // over its key by this speed times the time between the release and the next onset (at least
+  // repeatHopMinMm, at most strikeLiftMm).
+  double repeatHopMmPerSec = 250.0;
+  double repeatHopMinMm = 1.5;
   // How deep a pressed key goes, as a share of its travel (the check asks for 80 %).
   double pressFraction = 0.9;
   // The key goes down (and comes back up) over this time: the pad is at the key top this long

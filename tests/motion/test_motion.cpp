@@ -757,6 +757,46 @@ TEST(Motion, AKeyStruckTwiceAtOnceIsPlayedByItsFinger) {
   EXPECT_GE(framesPressed(m, Hand::Left, 5, 35, 0.5), static_cast<int>((2.782146 - 1.071431) * m.fps) - 2);
 }
 
+// A key struck again by the same finger right after its release (repeated notes, each lasting
+// to the next, as in 02-ChordOfCMajor.mid): between the strikes the pad rises just over the key
+// top, so that the key comes all the way up, and a few millimetres more at most: a small hop,
+// not a 12 mm flick in a few milliseconds. Where the repeats are far apart the finger lifts to strikeLiftMm as usual.
+TEST(Motion, AKeyStruckAgainAtOnceIsAHopNotAFlick) {
+  for (const Hand side : {Hand::Right, Hand::Left}) {
+    Piece p;
+    std::vector<int> fingers;
+    for (int k = 0; k < 4; ++k) {
+      p.notes.push_back(note(64, side, 0.5 + 0.4 * k, 0.9 + 0.4 * k));
+      fingers.push_back(3);
+    }
+    p.notes.push_back(note(64, side, 2.5, 2.8));  // after a rest of 0.2 s
+    fingers.push_back(3);
+    MotionConfig cfg;
+    cfg.fps = 1000.0;
+    const auto [m, r] = planFingered(p, fingers, cfg);
+    expectPlayedCleanly(r);
+    const Keyboard kb;
+    const HandModel& hand = defaultHandModel();
+    const HandMotion& hm = side == Hand::Right ? m.right : m.left;
+    const double top = kb.key(64).topZMm;
+    // The pad's highest point between the press of one note and the next.
+    auto highestBetween = [&](double t0, double t1) {
+      double z = -1e9;
+      for (std::size_t fi = 0; fi < m.frameTimes.size(); ++fi) {
+        if (m.frameTimes[fi] < t0 || m.frameTimes[fi] > t1) continue;
+        z = std::max(z, padPosition(hand, side, HandPose::fromParams(hm.frames[fi]), 2).z);
+      }
+      return z;
+    };
+    for (int k = 0; k < 3; ++k) {
+      const double z = highestBetween(0.6 + 0.4 * k, 0.88 + 0.4 * k + 0.02);
+      EXPECT_GE(z, top) << handName(side) << " hand, repeat " << k + 1 << ": the key does not come up";
+      EXPECT_LE(z, top + 5.0) << handName(side) << " hand, repeat " << k + 1 << ": the finger flicks up";
+    }
+    EXPECT_GE(highestBetween(2.0, 2.45), top + MotionConfig{}.strikeLiftMm - 0.5) << handName(side);
+  }
+}
+
 // prelude.mid, 139.5 to 141.5 s, left hand: F3-C4-Eb4-A4 rolled from the bottom (a tenth with
 // keys inside), so the hand sets off for C4 just after the little finger strikes F3. Between
 // hold keyframes the pad sags as the wrist moves; just after the strike they come twice as
