@@ -1459,11 +1459,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // of the thumb's key, and is down as the thumb lets go its own, held to within
       // passUnderLetGoSec of its end) goes back under it: it rises only to just above the key
       // tops, slides along the white keys' front toward its place, under the crossing finger's
-      // middle joint, and only then comes up into its following posture. Lifted over its key as
-      // usual, it would swing back through the crossing finger. (A thumb the hand took off its
-      // key well before the end is already up, and does not dive back down.)
+      // middle joint, and only then comes up into its following posture (or goes on to its next
+      // note at once, where that lies beyond the crossing finger on the thumb's side: it passes
+      // under the finger to get there). Lifted over its key as usual, it would swing back
+      // through the crossing finger. (A thumb the hand took off its key well before the end is
+      // already up, and does not dive back down.)
       std::optional<glm::dvec3> passUnder;  // where the thumb glides to, past the crossing finger
-      if (f == 0 && !chainNext && reachedOn && !(letGoEarly && n.offsetSec - off > cfg.passUnderLetGoSec)) {
+      if (f == 0 && reachedOn && !(letGoEarly && n.offsetSec - off > cfg.passUnderLetGoSec)) {
         const double toThumb = side == Hand::Right ? -1.0 : 1.0;
         std::optional<glm::dvec3> crossing;  // the crossing finger's strike point furthest toward the thumb
         for (int g = 1; g < kFingers; ++g) {
@@ -1476,6 +1478,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             if (!crossing || (at.x - crossing->x) * toThumb > 0.0) crossing = at;
           }
         }
+        // (A thumb going on to its next note at once glides only where that note lies beyond
+        // the crossing finger on the thumb's side: it passes under the finger to get there.)
+        if (crossing && chainNext && (pressedTarget(list[k + 1]).x - crossing->x) * toThumb < cfg.passUnderMinMm) crossing.reset();
         if (crossing) {
           const double glideZ = cfg.clearanceMm + 1.5;  // above the white tops (z = 0)
           const double glideY = std::min({lastHeld.y, crossing->y - cfg.passUnderBehindMm, kb.config().blackFrontMm - 15.0});
@@ -1483,7 +1488,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       if (passUnder) {
-        s.glides.push_back({off, end});
+        // (Up to just before its next key's press where it goes on to one at once.)
+        s.glides.push_back({off, chainNext ? std::max(off, end - cfg.collisionFreeSec) : end});
         const glm::dvec3 low(lastHeld.x, passUnder->y, passUnder->z);
         if (lift > off + 1e-9 && lift < end - 1e-9) push(solve(lift, low, err), false);
         const double glideAt = lift + 0.5 * (end - lift);
@@ -1689,7 +1695,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       bool any = false;
       for (int a = 0; a + 1 < kFingers; ++a) {
         const int b = a + 1;
-        const double wa = freedom[a], wb = freedom[b];
+        // (A thumb going back under a crossing finger makes way in full, whatever the time to its
+        // own next key: the finger over it is on its way down to its key.)
+        const double wa = a == 0 && gliding[0] ? 1.0 : freedom[a], wb = freedom[b];
         if (wa + wb <= 0.0) continue;
         constexpr double kSoft = 1.0;
         const double gap = capsuleGap(g.fingers[a], bd[a], g.fingers[b], bd[b], cfg.collisionMarginMm + kSoft);

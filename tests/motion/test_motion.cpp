@@ -1006,6 +1006,61 @@ TEST(Motion, AThumbGoingBackUnderAFingerIsNotRaisedIntoIt) {
   expectPlayedCleanly(r);
 }
 
+// The largest change of finger f's (1..5) joints j0 and j1 from one frame to the next (degrees).
+double largestJointStep(const Motion& m, Hand side, int f) {
+  const HandMotion& hm = side == Hand::Right ? m.right : m.left;
+  double most = 0.0;
+  for (std::size_t fi = 1; fi < hm.frames.size(); ++fi) {
+    for (int j = 0; j < 2; ++j) {
+      const std::size_t c = 6 + 4 * static_cast<std::size_t>(f - 1) + static_cast<std::size_t>(j);
+      most = std::max(most, std::abs(hm.frames[fi][c] - hm.frames[fi - 1][c]));
+    }
+  }
+  return most;
+}
+
+// menuet.mid (piano-midi.de), 38.3 to 39.4 s (shifted by 37.4 s), right hand: E4-G4 with 1-3, then
+// the index crosses over onto Eb4 as the hand moves down. The thumb, let go, goes back under the
+// index, and it is the thumb that makes way where the two come close: the index is on its way down
+// to its key. Shared by the two, the index was turned and raised in one frame (a flick of 30
+// degrees) and still touched the thumb near the knuckles.
+TEST(Motion, AThumbGoingBackUnderMakesWayForTheFingerComingDown) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {64, 0.877746, 1.302255, 1}, {67, 0.877746, 1.302255, 3}, {63, 1.302255, 1.715592, 2},
+      {66, 1.302255, 1.715592, 4}, {68, 1.302255, 2.128929, 5}});
+  expectPlayedCleanly(r);
+  EXPECT_LT(largestJointStep(m, Hand::Right, 2), 22.0);
+}
+
+// prelude.mid (piano-midi.de), 11.0 to 14.2 s (shifted by 10.5 s), right hand: the thumb holds C5
+// while 4 and 5 play above, the index crosses over onto Bb4, and the thumb goes on at once to A4,
+// beyond the index on the thumb's side. It glides there under the index, low along the keys, as a
+// thumb going back under does; lifted over C5 and brought down onto A4, it came up into the index
+// as the index came down.
+TEST(Motion, AThumbGoingOnUnderACrossingFingerGlidesThere) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {72, 0.652576, 2.911653, 1}, {79, 0.978663, 1.297812, 5}, {77, 1.297812, 1.610312, 4},
+      {79, 1.610312, 2.090845, 5}, {77, 2.090845, 2.253007, 4}, {76, 2.253007, 2.410902, 3},
+      {79, 2.410902, 2.568796, 5}, {77, 2.568796, 3.557761, 4}, {70, 2.911653, 3.072944, 2},
+      {69, 3.072944, 3.231674, 1}, {70, 3.231674, 4.590386, 2}, {76, 3.557761, 3.896744, 5}});
+  expectPlayedCleanly(r);
+  EXPECT_LT(largestJointStep(m, Hand::Right, 2), 22.0);
+}
+
+// bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
+// onto C4, and the thumb back onto D4 at once. The thumb does not glide under the middle finger
+// toward the thumb's side there, since its next key lies the other way: it came up into the index.
+TEST(Motion, AThumbGoingOnToTheOtherSideOfACrossingFingerDoesNotGlideUnderIt) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {72, 0.500000, 0.666667, 3}, {71, 0.666667, 0.833333, 2}, {69, 0.833333, 1.000000, 1},
+      {68, 1.000000, 1.166667, 4}, {69, 1.166667, 1.333333, 5}, {68, 1.333333, 1.500000, 4},
+      {66, 1.500000, 1.666667, 3}, {64, 1.666667, 1.833333, 2}, {62, 1.833333, 2.000000, 1},
+      {60, 2.000000, 2.166667, 3}, {62, 2.166667, 2.333333, 1}, {64, 2.333333, 2.500000, 2},
+      {66, 2.500000, 2.666667, 3}, {68, 2.666667, 2.833333, 4}, {69, 2.833333, 3.000000, 5},
+      {62, 3.000000, 3.166667, 1}});
+  expectPlayedCleanly(r);
+}
+
 // Mozart, K. 331, third movement, bars 25-27 (the score MIDI file of the ASAP performances, 63.0
 // to 65.5 s), right hand: the thumb holds A5 while the hand sets off down the keyboard for 4 on
 // G#5. Held on, the thumb would be turned under the hand past the middle finger's knuckle, and on
