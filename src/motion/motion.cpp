@@ -1601,6 +1601,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     std::array<double, kFingers> freedom{};
     std::array<float, kFingers> fade{};  // time to the finger's key going down, or up (s)
     std::array<bool, kFingers> gliding{};  // a thumb going back under a crossing finger
+    std::array<bool, kFingers> letGone{};  // the finger's nearest press is behind it (let go)
     for (int f = 0; f < kFingers; ++f) {
       liftWeight[f] = 1.0;
       freedom[f] = 1.0;
@@ -1612,7 +1613,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const std::vector<Keyframe>& ks = st[c].keys;
       {
         double gap = std::numeric_limits<double>::infinity();
-        for (const auto& [d0, d1] : st[c].down) gap = std::min(gap, t < d0 ? d0 - t : (t > d1 ? t - d1 : 0.0));
+        for (const auto& [d0, d1] : st[c].down) {
+          const double d = t < d0 ? d0 - t : (t > d1 ? t - d1 : 0.0);
+          if (d < gap) letGone[f] = t > d1;
+          gap = std::min(gap, d);
+        }
         for (const auto& [g0, g1] : st[c].glides) gliding[f] = gliding[f] || (t >= g0 && t <= g1);
         freedom[f] = ease(gap / cfg.collisionFreeSec);
         fade[f] = static_cast<float>(std::min(gap, 1e3));
@@ -1695,9 +1700,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       bool any = false;
       for (int a = 0; a + 1 < kFingers; ++a) {
         const int b = a + 1;
-        // (A thumb going back under a crossing finger makes way in full, whatever the time to its
-        // own next key: the finger over it is on its way down to its key.)
-        const double wa = a == 0 && gliding[0] ? 1.0 : freedom[a], wb = freedom[b];
+        // (A thumb going back under a crossing finger, or just let go beneath the index (its pad
+        // no more than kUnderIndexMm toward the thumb's side of the index's), makes way in full
+        // at once, not only as its freedom grows: the finger over it is on its way down, and
+        // turning the finger does not take it off a thumb beneath it.)
+        constexpr double kUnderIndexMm = 10.0;
+        const bool thumbBeneath = a == 0 && letGone[0] &&
+                                  (g.fingers[0].padMm.x - g.fingers[1].padMm.x) * (side == Hand::Right ? 1.0 : -1.0) > -kUnderIndexMm;
+        const double wa = a == 0 && (gliding[0] || thumbBeneath) ? 1.0 : freedom[a], wb = freedom[b];
         if (wa + wb <= 0.0) continue;
         constexpr double kSoft = 1.0;
         const double gap = capsuleGap(g.fingers[a], bd[a], g.fingers[b], bd[b], cfg.collisionMarginMm + kSoft);

@@ -1047,6 +1047,25 @@ TEST(Motion, AThumbGoingOnUnderACrossingFingerGlidesThere) {
   EXPECT_LT(largestJointStep(m, Hand::Right, 2), 22.0);
 }
 
+// The score MIDI file of ASAP's BWV 846 prelude, 43.0 to 44.5 s (shifted by 42.5 s), left hand of
+// the small adult hand: F#2-C3 held with 5-1, then Ab2-F3. The thumb, let go of C3 just beneath
+// the index, makes way for it at once as it lifts; turned aside only as it grew free, it touched
+// the index near the knuckles.
+TEST(Motion, AThumbLetGoBeneathTheIndexMakesWayForItAtOnce) {
+  const auto small = loadHandModel(test::sourceDir() / "config/hands/adult-small.toml");
+  ASSERT_TRUE(small) << small.error().toString();
+  Piece p;
+  std::vector<int> fingers;
+  for (const auto& n : std::vector<std::array<double, 4>>{{42, 0.500000, 1.498958, 5}, {48, 0.625000, 1.498958, 1},
+                                                           {44, 1.500000, 2.498958, 5}, {53, 1.625000, 2.498958, 1}}) {
+    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Left, n[1], n[2]));
+    fingers.push_back(static_cast<int>(n[3]));
+  }
+  const Keyboard kb;
+  const Motion m = planMotion(p, fingers, kb, *small);
+  expectPlayedCleanly(checkMotion(p, fingers, kb, *small, m));
+}
+
 // bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
 // onto C4, and the thumb back onto D4 at once. The thumb does not glide under the middle finger
 // toward the thumb's side there, since its next key lies the other way: it came up into the index.
