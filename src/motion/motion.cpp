@@ -1435,7 +1435,24 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (kf.t - s.keys.back().t < 2 * kMinGapSec || !dipsIntoNeighbour(s.keys.back(), kf)) return;
         push(solve(0.5 * (s.keys.back().t + kf.t), clearOfNeighbours(at), err), false);
       };
-      if (approach > start + 1e-9 && approach < on - 1e-9) push(solve(approach, above, err), false);
+      if (approach > start + 1e-9 && approach < on - 1e-9) {
+        // Where the finger does not reach the point over its key yet (the hand still on its way,
+        // as a thumb passing under the hand is before the hand has moved), it takes its striking
+        // shape over the point the hand will carry to the key instead, if that comes nearer:
+        // reaching across under the hand toward the key itself, it swings up high.
+        Keyframe kApproach = solve(approach, above, err);
+        if (err > cfg.approachShortMm) {
+          const glm::dvec3 move(w.x.value(on) - w.x.value(approach), w.y.value(on) - w.y.value(approach), 0.0);
+          double carriedErr = 0.0;
+          const glm::dvec3 carriedTo = pressed - move;
+          const Keyframe carried = solve(approach, glm::dvec3(carriedTo.x, carriedTo.y, above.z), carriedErr);
+          if (carriedErr < err) {
+            kApproach = carried;
+            err = carriedErr;
+          }
+        }
+        push(kApproach, false);
+      }
       // The pad meets the key top just before the onset and presses it down quickly, as a key
       // goes down in the last few milliseconds before it sounds.
       const glm::dvec3 touch(pressed.x, pressed.y, key.topZMm + 0.3);

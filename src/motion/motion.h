@@ -35,6 +35,9 @@ struct MotionConfig {
   // repeatHopMinMm, at most strikeLiftMm).
   double repeatHopMmPerSec = 250.0;
   double repeatHopMinMm = 1.5;
+  // A finger more than this short of the point over its key there (the hand still on its way)
+  // comes over the point the hand will carry to the key instead.
+  double approachShortMm = 2.0;
   // How deep a pressed key goes, as a share of its travel (the check asks for 80 %).
   double pressFraction = 0.9;
   // The key goes down (and comes back up) over this time: the pad is at the key top this long

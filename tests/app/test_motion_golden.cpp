@@ -183,7 +183,7 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Every note is struck: key-press accuracy 100 %, and no finger presses a key it is not
-  // playing. Guards against losing ground on the rest (the figures of this version: 6 colliding
+  // playing. Guards against losing ground on the rest (the figures of this version: 5 colliding
   // finger pairs x frames out of about 410,000 frames; peak hand speed 8.8 m/s).
   EXPECT_EQ(accurate, notes);
   EXPECT_LE(collisions, 8);

@@ -1066,6 +1066,26 @@ TEST(Motion, AThumbLetGoBeneathTheIndexMakesWayForItAtOnce) {
   expectPlayedCleanly(checkMotion(p, fingers, kb, *small, m));
 }
 
+// test_scales.xml, 9.0 to 11.3 s (shifted by 8.5 s), left hand: down from C4 with 1-2-3-4, then
+// the thumb passes under the ring finger onto F3. Before the hand moves, the thumb does not reach
+// across under it to F3: it takes its striking shape where the hand will carry it, and goes along
+// low over the keys. Reaching for F3 itself, it swung up to 90 mm above them.
+TEST(Motion, AThumbPassingUnderTheHandStaysLowOverTheKeys) {
+  const auto [m, r] = planNotes(Hand::Left, {
+      {57, 0.500000, 0.750000, 3}, {59, 0.750000, 1.000000, 2}, {60, 1.000000, 1.250000, 1},
+      {59, 1.250000, 1.500000, 2}, {57, 1.500000, 1.750000, 3}, {55, 1.750000, 2.000000, 4},
+      {53, 2.000000, 2.250000, 1}, {52, 2.250000, 2.500000, 2}, {50, 2.500000, 2.750000, 3},
+      {48, 2.750000, 3.000000, 4}});
+  expectPlayedCleanly(r);
+  const HandModel& hand = defaultHandModel();
+  double highest = -1e9;
+  for (std::size_t fi = 0; fi < m.frameTimes.size(); ++fi) {
+    if (m.frameTimes[fi] < 1.75 || m.frameTimes[fi] > 2.0) continue;
+    highest = std::max(highest, padPosition(hand, Hand::Left, HandPose::fromParams(m.left.frames[fi]), 0).z);
+  }
+  EXPECT_LT(highest, 25.0) << "the thumb's pad rises " << highest << " mm above the white keys";
+}
+
 // bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
 // onto C4, and the thumb back onto D4 at once. The thumb does not glide under the middle finger
 // toward the thumb's side there, since its next key lies the other way: it came up into the index.
