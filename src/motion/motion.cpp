@@ -501,6 +501,7 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
                       const Own& own, const HandGeometry* known = nullptr,
                       std::array<bool, kFingers>* lowOut = nullptr) {
   constexpr double kGapMm = 0.3, kAboveMm = 0.3, kUnderMarginMm = 0.5;
+  constexpr int kThumbLiftSteps = 16;
   const double highest = kb.config().blackHeightMm + kAboveMm;
   // Whether finger f's pad is below the top of a key it is not playing.
   auto lowOnOther = [&](const HandGeometry& g, int f) {
@@ -607,11 +608,22 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
         updateFinger(hand, side, q, f, gq);
         return trouble(gq, f) >= 0;
       };
+      // The least amount along each movement, found by bisection where the full movement clears.
+      // A thumb low over a key is looked at along the way too: lifted in full it meets the finger
+      // over it, but a little is all it needs to clear the key, below that finger (taken over it
+      // instead, by a larger movement, it would leap up high above the keys).
+      const int steps = f == 0 && o == kFingers ? kThumbLiftSteps : 1;
       for (int m = 0; m < count; ++m) {
         HandPose q = p;
-        apply(q, moves[m], 1.0);
-        if (troubleAt(q)) continue;
         double lo = 0.0, hi = 1.0;
+        bool clears = false;
+        for (int k = 1; k <= steps && !clears; ++k) {
+          const double u = static_cast<double>(k) / steps;
+          apply(q, moves[m], u);
+          clears = !troubleAt(q);
+          (clears ? hi : lo) = u;
+        }
+        if (!clears) continue;
         for (int it = 0; it < 10; ++it) {
           const double mid = 0.5 * (lo + hi);
           apply(q, moves[m], mid);

@@ -1086,6 +1086,33 @@ TEST(Motion, AThumbPassingUnderTheHandStaysLowOverTheKeys) {
   EXPECT_LT(highest, 25.0) << "the thumb's pad rises " << highest << " mm above the white keys";
 }
 
+// menuet.mid (piano-midi.de), 8.0 to 12.0 s (shifted by 7.5 s), right hand: C5-E5 with 1-3, the
+// index over the thumb onto Bb4 as the hand moves down, then the thumb on A4. The thumb, let go of
+// C5 and carried by the hand over B4, lifts only as far as clears B4, below the index over it;
+// lifted in full it met the index, and the larger movement that cleared both took it up 75 mm
+// above the keys in one frame.
+TEST(Motion, AThumbCarriedOverAKeyLiftsOnlyClearOfIt) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {66, 0.977588, 1.178957, 2}, {69, 0.977588, 1.178957, 4}, {68, 1.178957, 1.771250, 3},
+      {71, 1.178957, 1.771250, 5}, {69, 1.805924, 2.006004, 3}, {72, 1.805924, 2.006004, 5},
+      {64, 2.006004, 2.448460, 1}, {68, 2.006004, 2.448460, 4}, {69, 2.448460, 3.267138, 1},
+      {76, 2.448460, 2.655129, 3}, {79, 2.448460, 2.655129, 5}, {74, 2.655129, 2.755814, 2},
+      {77, 2.655129, 2.755814, 4}, {76, 2.755814, 2.856498, 3}, {79, 2.755814, 2.856498, 5},
+      {74, 2.856498, 3.063167, 2}, {77, 2.856498, 3.063167, 4}, {72, 3.063167, 3.267138, 1},
+      {76, 3.063167, 3.267138, 3}, {70, 3.267138, 3.473806, 2}, {74, 3.267138, 3.473806, 5},
+      {69, 3.473806, 3.686060, 1}, {72, 3.473806, 3.686060, 3}, {70, 3.686060, 4.306066, 2},
+      {74, 3.686060, 4.306066, 4}, {64, 4.099397, 4.920772, 1}, {69, 4.306066, 4.406750, 2},
+      {72, 4.306066, 4.406750, 4}, {70, 4.406750, 4.507435, 3}, {74, 4.406750, 4.507435, 5}});
+  expectPlayedCleanly(r);
+  const HandModel& hand = defaultHandModel();
+  double highest = -1e9;
+  for (std::size_t fi = 0; fi < m.frameTimes.size(); ++fi) {
+    if (m.frameTimes[fi] < 3.24 || m.frameTimes[fi] > 3.47) continue;
+    highest = std::max(highest, padPosition(hand, Hand::Right, HandPose::fromParams(m.right.frames[fi]), 0).z);
+  }
+  EXPECT_LT(highest, 25.0) << "the thumb's pad rises " << highest << " mm above the white keys";
+}
+
 // bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
 // onto C4, and the thumb back onto D4 at once. The thumb does not glide under the middle finger
 // toward the thumb's side there, since its next key lies the other way: it came up into the index.
