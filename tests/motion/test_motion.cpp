@@ -757,6 +757,25 @@ TEST(Motion, AKeyStruckTwiceAtOnceIsPlayedByItsFinger) {
   EXPECT_GE(framesPressed(m, Hand::Left, 5, 35, 0.5), static_cast<int>((2.782146 - 1.071431) * m.fps) - 2);
 }
 
+// The highest point of finger f's (1..5) pad (above the white key tops, mm) in the frames from t0
+// to t1.
+double highestPad(const Motion& m, Hand side, int f, double t0, double t1) {
+  const HandModel& hand = defaultHandModel();
+  const HandMotion& hm = side == Hand::Right ? m.right : m.left;
+  double z = -std::numeric_limits<double>::infinity();
+  for (std::size_t fi = 0; fi < m.frameTimes.size(); ++fi) {
+    if (m.frameTimes[fi] < t0 || m.frameTimes[fi] > t1) continue;
+    z = std::max(z, padPosition(hand, side, HandPose::fromParams(hm.frames[fi]), f - 1).z);
+  }
+  return z;
+}
+
+// The thumb's pad stays within 25 mm of the white key tops from t0 to t1.
+void expectThumbLow(const Motion& m, Hand side, double t0, double t1) {
+  const double highest = highestPad(m, side, 1, t0, t1);
+  EXPECT_LT(highest, 25.0) << "the thumb's pad rises " << highest << " mm above the white keys";
+}
+
 // A key struck again by the same finger right after its release (repeated notes, each lasting
 // to the next, as in 02-ChordOfCMajor.mid): between the strikes the pad rises just over the key
 // top, so that the key comes all the way up, and a few millimetres more at most: a small hop,
@@ -775,19 +794,9 @@ TEST(Motion, AKeyStruckAgainAtOnceIsAHopNotAFlick) {
     cfg.fps = 1000.0;
     const auto [m, r] = planFingered(p, fingers, cfg);
     expectPlayedCleanly(r);
-    const Keyboard kb;
-    const HandModel& hand = defaultHandModel();
-    const HandMotion& hm = side == Hand::Right ? m.right : m.left;
-    const double top = kb.key(64).topZMm;
+    const double top = Keyboard().key(64).topZMm;
     // The pad's highest point between the press of one note and the next.
-    auto highestBetween = [&](double t0, double t1) {
-      double z = -1e9;
-      for (std::size_t fi = 0; fi < m.frameTimes.size(); ++fi) {
-        if (m.frameTimes[fi] < t0 || m.frameTimes[fi] > t1) continue;
-        z = std::max(z, padPosition(hand, side, HandPose::fromParams(hm.frames[fi]), 2).z);
-      }
-      return z;
-    };
+    auto highestBetween = [&](double t0, double t1) { return highestPad(m, side, 3, t0, t1); };
     for (int k = 0; k < 3; ++k) {
       const double z = highestBetween(0.6 + 0.4 * k, 0.88 + 0.4 * k + 0.02);
       EXPECT_GE(z, top) << handName(side) << " hand, repeat " << k + 1 << ": the key does not come up";
@@ -1077,13 +1086,7 @@ TEST(Motion, AThumbPassingUnderTheHandStaysLowOverTheKeys) {
       {53, 2.000000, 2.250000, 1}, {52, 2.250000, 2.500000, 2}, {50, 2.500000, 2.750000, 3},
       {48, 2.750000, 3.000000, 4}});
   expectPlayedCleanly(r);
-  const HandModel& hand = defaultHandModel();
-  double highest = -1e9;
-  for (std::size_t fi = 0; fi < m.frameTimes.size(); ++fi) {
-    if (m.frameTimes[fi] < 1.75 || m.frameTimes[fi] > 2.0) continue;
-    highest = std::max(highest, padPosition(hand, Hand::Left, HandPose::fromParams(m.left.frames[fi]), 0).z);
-  }
-  EXPECT_LT(highest, 25.0) << "the thumb's pad rises " << highest << " mm above the white keys";
+  expectThumbLow(m, Hand::Left, 1.75, 2.0);
 }
 
 // menuet.mid (piano-midi.de), 8.0 to 12.0 s (shifted by 7.5 s), right hand: C5-E5 with 1-3, the
@@ -1104,13 +1107,7 @@ TEST(Motion, AThumbCarriedOverAKeyLiftsOnlyClearOfIt) {
       {74, 3.686060, 4.306066, 4}, {64, 4.099397, 4.920772, 1}, {69, 4.306066, 4.406750, 2},
       {72, 4.306066, 4.406750, 4}, {70, 4.406750, 4.507435, 3}, {74, 4.406750, 4.507435, 5}});
   expectPlayedCleanly(r);
-  const HandModel& hand = defaultHandModel();
-  double highest = -1e9;
-  for (std::size_t fi = 0; fi < m.frameTimes.size(); ++fi) {
-    if (m.frameTimes[fi] < 3.24 || m.frameTimes[fi] > 3.47) continue;
-    highest = std::max(highest, padPosition(hand, Hand::Right, HandPose::fromParams(m.right.frames[fi]), 0).z);
-  }
-  EXPECT_LT(highest, 25.0) << "the thumb's pad rises " << highest << " mm above the white keys";
+  expectThumbLow(m, Hand::Right, 3.24, 3.47);
 }
 
 // bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
