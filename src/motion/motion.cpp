@@ -1183,7 +1183,17 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const double nextOn = k + 1 < list.size() ? piece.notes[list[k + 1]].onsetSec
                                                 : std::numeric_limits<double>::infinity();
       // The same finger plays again: release in time to come back up over the key.
-      if (nextOn < std::numeric_limits<double>::infinity()) off = std::min(off, std::max(on + minPress, nextOn - cfg.repeatLiftSec));
+      // (And one going on to another key lets go early enough to get there: its pad moves, in the
+      // hand's frame, at most fingerTravelMmPerSec; else a thumb held to the last moment would
+      // leap 100 mm across under the hand in a frame.)
+      if (nextOn < std::numeric_limits<double>::infinity()) {
+        const double liftAt = nextOn - cfg.repeatLiftSec;
+        const glm::dvec3 from = pressedTarget(i), to = pressedTarget(list[k + 1]);
+        const double dx = (to.x - w.x.value(nextOn)) - (from.x - w.x.value(liftAt));
+        const double dy = (to.y - w.y.value(nextOn)) - (from.y - w.y.value(liftAt));
+        const double by = std::max(cfg.repeatLiftSec, std::hypot(dx, dy) / cfg.fingerTravelMmPerSec);
+        off = std::min(off, std::max(on + minPress, nextOn - by));
+      }
       // Legato into a neighbouring finger: where the two fingers, this one still down and the
       // neighbour pressing its key, would touch, this one lets go before the neighbour comes
       // down (legatoLiftSec before its onset), as a pianist lifts a finger out of the way. The

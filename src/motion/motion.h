@@ -47,6 +47,9 @@ struct MotionConfig {
   // repeatLiftSec before that onset, to come back up over the key.
   double minPressSec = 0.01;
   double repeatLiftSec = 0.012;
+  // ... and one whose next note is on another key releases early enough for its pad to travel
+  // there (in the hand's frame) at this speed.
+  double fingerTravelMmPerSec = 2000.0;
   // A finger whose held key would touch a neighbour pressing the next key (both down, or the
   // neighbour touching its key top; while the key is held, or up to this long after its
   // release, when the finger is still on its way up) lets go this long before that onset; one

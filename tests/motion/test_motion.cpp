@@ -1110,6 +1110,35 @@ TEST(Motion, AThumbCarriedOverAKeyLiftsOnlyClearOfIt) {
   expectThumbLow(m, Hand::Right, 3.24, 3.47);
 }
 
+// The largest move of finger f's (1..5) pad from one frame to the next in the hand's frame (the
+// wrist's own move taken away), mm.
+double largestPadStepInHand(const Motion& m, Hand side, int f) {
+  const HandModel& hand = defaultHandModel();
+  const HandMotion& hm = side == Hand::Right ? m.right : m.left;
+  double most = 0.0;
+  for (std::size_t fi = 1; fi < hm.frames.size(); ++fi) {
+    auto rel = [&](std::size_t k) {
+      const glm::dvec3 wrist(hm.frames[k][0], hm.frames[k][1], hm.frames[k][2]);
+      return padPosition(hand, side, HandPose::fromParams(hm.frames[k]), f - 1) - wrist;
+    };
+    most = std::max(most, glm::length(rel(fi) - rel(fi - 1)));
+  }
+  return most;
+}
+
+// prelude.mid (piano-midi.de), 75.0 to 75.8 s (shifted by 74.5 s), right hand: B3 with the thumb,
+// held (as the file has it) while 2, 3 and 4 go up to F#4, and the thumb passes under onto A4. It
+// lets go of B3 early enough to get to A4 (its pad moving at most 55 mm a frame in the hand, at
+// 120 fps); held to the last moment it leapt 70 mm across under the hand in a frame (110 mm in the
+// whole piece).
+TEST(Motion, AFingerGoingOnToAFarKeyLetsGoInTimeToGetThere) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {59, 0.674543, 1.061930, 1}, {61, 0.674543, 0.801528, 2}, {63, 0.769681, 0.898096, 3},
+      {66, 0.865838, 0.995923, 4}, {69, 0.963243, 1.092986, 1}, {73, 1.061930, 1.807272, 3}});
+  expectPlayedCleanly(r);
+  EXPECT_LT(largestPadStepInHand(m, Hand::Right, 1), 55.0);
+}
+
 // bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
 // onto C4, and the thumb back onto D4 at once. The thumb does not glide under the middle finger
 // toward the thumb's side there, since its next key lies the other way: it came up into the index.
