@@ -58,7 +58,7 @@ struct MotionConfig {
   // held finger) it always lets go crossingLiftSec before: they pass too close on the way.
   double legatoLiftSec = 0.008;
   double crossingLiftSec = 0.012;
-  double legatoGapMm = 2.0;  // ... where they would come closer than this
+  double legatoGapMm = 1.0;  // ... where they would come closer than this
   // A thumb let go after a finger crossed over it (that finger's key at least passUnderMinMm
   // further toward the thumb's side) slides back under it, passUnderBehindMm in front of its
   // pad, to passUnderPastMm beyond it; not where the hand took the thumb off its key more than

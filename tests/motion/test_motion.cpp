@@ -441,14 +441,18 @@ TEST(Motion, WideChordsAreReached) {
 
 // Frames in which the pad of finger f (1..5) of `side` is pressed at least `share` of the key's
 // travel into key `pitch`.
-int framesPressed(const Motion& m, Hand side, int f, int pitch, double share) {
+// (Only frames from t0 to before t1, where given.)
+int framesPressed(const Motion& m, Hand side, int f, int pitch, double share,
+                  double t0 = -std::numeric_limits<double>::infinity(),
+                  double t1 = std::numeric_limits<double>::infinity()) {
   const Keyboard kb;
   const HandModel& hand = defaultHandModel();
   const HandMotion& hm = side == Hand::Right ? m.right : m.left;
   const KeyGeometry& k = kb.key(pitch);
   int n = 0;
-  for (const auto& frame : hm.frames) {
-    const glm::dvec3 pad = padPosition(hand, side, HandPose::fromParams(frame), f - 1);
+  for (std::size_t fi = 0; fi < hm.frames.size(); ++fi) {
+    if (m.frameTimes[fi] < t0 || m.frameTimes[fi] >= t1) continue;
+    const glm::dvec3 pad = padPosition(hand, side, HandPose::fromParams(hm.frames[fi]), f - 1);
     if (keyUnder(kb, pad.x, pad.y) == pitch && k.topZMm - pad.z >= share * k.travelMm) ++n;
   }
   return n;
@@ -699,6 +703,20 @@ TEST(Motion, AFingerHoldsItsKeyIntoItsNeighboursNoteAlmostToTheEnd) {
       {71, 1.50, 1.75, 4}, {72, 1.75, 2.00, 1}, {74, 2.00, 2.25, 2}});
   expectPlayedCleanly(r);
   EXPECT_EQ(framesPressed(m, Hand::Right, 3, 69, 0.5), 30);
+}
+
+// 05-ScarboroughFair.mid (pianobooster), 27.0 to 30.0 s (shifted by 26.5 s), right hand: A4 with
+// 5, G4 and F4 with 4, E4 with 3, D4 with 2. The ring and middle fingers pass within 2 mm of each
+// other from F4 to E4 but do not touch: 4 holds F4 to the end of its note, a frame more than
+// letting go 8 ms early.
+TEST(Motion, AFingerPassingCloseToItsNeighbourWithoutTouchingHoldsToTheEnd) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {69, 0.772700, 1.318154, 5}, {67, 1.318154, 2.409062, 4}, {65, 2.409062, 2.954516, 4},
+      {64, 2.954516, 3.499970, 3}, {62, 3.499970, 4.045424, 2}});
+  expectPlayedCleanly(r);
+  int frames = 0;
+  for (double t : m.frameTimes) frames += t >= 2.409062 && t < 2.954516 ? 1 : 0;
+  EXPECT_EQ(framesPressed(m, Hand::Right, 4, 65, 0.5, 2.409062, 2.954516), frames);
 }
 
 // Menuet (piano-midi.de), 128.7 to 130.3 s, right hand, a run down with the thumb held under
