@@ -1192,7 +1192,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double dx = (to.x - w.x.value(nextOn)) - (from.x - w.x.value(liftAt));
         const double dy = (to.y - w.y.value(nextOn)) - (from.y - w.y.value(liftAt));
         const double by = std::max(cfg.repeatLiftSec, std::hypot(dx, dy) / cfg.fingerTravelMmPerSec);
-        off = std::min(off, std::max(on + minPress, nextOn - by));
+        // (Not before the first frame from the onset shows the key down, at any frame rate: a
+        // note no frame shows pressed is not seen played.)
+        const double firstFrame = std::ceil(on * cfg.fps - 1e-9) / cfg.fps;
+        const double shown = std::min(nextOn - cfg.repeatLiftSec, firstFrame + 0.5 * cfg.keyDownSec + 0.001);
+        off = std::min(off, std::max({on + minPress, nextOn - by, shown}));
       }
       // Legato into a neighbouring finger: where the two fingers, this one still down and the
       // neighbour pressing its key, would touch, this one lets go before the neighbour comes

@@ -1157,6 +1157,19 @@ TEST(Motion, AFingerGoingOnToAFarKeyLetsGoInTimeToGetThere) {
   EXPECT_LT(largestPadStepInHand(m, Hand::Right, 1), 55.0);
 }
 
+// menuet.mid (piano-midi.de), 102.4 s (shifted by 101.9 s), left hand, at 60 frames a second: the
+// rolled D2-A2-F#3, A2 and F#3 both with the index, 54 ms apart. Letting go of A2 in time to get to
+// F#3, the index still holds it down into the first frame after its onset: a note that no frame
+// shows pressed is not seen played.
+TEST(Motion, AFingerLettingGoEarlyStillShowsItsKeyDownInAFrame) {
+  Piece p;
+  p.notes = {note(38, Hand::Left, 0.501, 0.660), note(45, Hand::Left, 0.555, 0.660), note(54, Hand::Left, 0.609, 0.660)};
+  MotionConfig cfg;
+  cfg.fps = 60.0;
+  const auto [m, r] = planFingered(p, {5, 2, 2}, cfg);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+}
+
 // bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
 // onto C4, and the thumb back onto D4 at once. The thumb does not glide under the middle finger
 // toward the thumb's side there, since its next key lies the other way: it came up into the index.
