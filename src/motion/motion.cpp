@@ -1195,7 +1195,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         // (Not before the first frame from the onset shows the key down, at any frame rate: a
         // note no frame shows pressed is not seen played.)
         const double firstFrame = std::ceil(on * cfg.fps - 1e-9) / cfg.fps;
-        const double shown = std::min(nextOn - cfg.repeatLiftSec, firstFrame + 0.5 * cfg.keyDownSec + 0.001);
+        const double shown = std::min(nextOn - cfg.repeatLiftSec, firstFrame + 0.5 * cfg.keyDownSec + 0.005);
         off = std::min(off, std::max({on + minPress, nextOn - by, shown}));
       }
       // Legato into a neighbouring finger: where the two fingers, this one still down and the
@@ -1489,6 +1489,22 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         push(kTouch, false);
       }
       push(solve(on, pressed, errOn), true);
+      // The first frame after the onset shows the key as pressed as the strike left it (at any
+      // frame rate: between keyframes the pad sags a little as the wrist moves, and a frame up to
+      // 1/fps after the strike could show it less than pressed): a hold keyframe there too.
+      if (reachedOn) {
+        const double firstFrame = std::ceil(on * cfg.fps - 1e-9) / cfg.fps;
+        const double pressedTill = std::max(on + 0.5 * (off - on), off - 0.5 * cfg.keyDownSec);
+        const bool near = std::any_of(holdKeys.begin(), holdKeys.end(),
+                                      [&](const Keyframe& h) { return std::abs(h.t - firstFrame) < kMinGapSec; });
+        if (!near && firstFrame > on + kMinGapSec && firstFrame < pressedTill - 0.001) {
+          double e = 0.0;
+          const Keyframe kf = solve(firstFrame, heldTarget(firstFrame), e);
+          const auto at = std::upper_bound(holdKeys.begin(), holdKeys.end(), kf.t,
+                                           [](double t, const Keyframe& h) { return t < h.t; });
+          holdKeys.insert(at, kf);
+        }
+      }
       for (const Keyframe& kf : holdKeys) push(kf, false);
       // Pressed until just before the release, and at the key top at the release.
       // (The key passes half its travel on the way up at the offset itself.)

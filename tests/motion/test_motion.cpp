@@ -1170,6 +1170,29 @@ TEST(Motion, AFingerLettingGoEarlyStillShowsItsKeyDownInAFrame) {
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
 }
 
+// bach_846.mid (piano-midi.de), 184.5 to 185.6 s (shifted by 184 s), right hand, at 60 frames a
+// second: a turn G5-A5-G5 with 3-4-3 over the held E5, each 62 ms. A frame comes up to 17 ms after
+// an onset; between the strike and the next keyframe the pad sagged as the hand moved, and the
+// frame after A5's onset showed the key 78 % down. A hold keyframe at that frame keeps it pressed.
+TEST(Motion, TheFrameAfterAStrikeShowsTheKeyPressedAtAnyFrameRate) {
+  Piece p;
+  std::vector<int> fingers;
+  for (const auto& n : std::vector<std::array<double, 4>>{
+           {74, 0.595944, 1.072134, 2}, {77, 0.595944, 0.834039, 4}, {79, 0.834039, 1.072134, 5},
+           {76, 1.072134, 1.568002, 1}, {79, 1.072134, 1.134118, 3}, {81, 1.134118, 1.196101, 4},
+           {79, 1.196101, 1.258085, 3}, {77, 1.320068, 1.444035, 2}, {79, 1.444035, 1.568002, 3},
+           {69, 1.568002, 2.044193, 1}, {81, 1.568002, 1.746574, 5}}) {
+    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Right, n[1], n[2]));
+    fingers.push_back(static_cast<int>(n[3]));
+  }
+  for (const double fps : {60.0, 120.0}) {
+    MotionConfig cfg;
+    cfg.fps = fps;
+    const auto [m, r] = planFingered(p, fingers, cfg);
+    EXPECT_EQ(r.notesAccurate, r.notes) << fps << " fps: " << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+  }
+}
+
 // bach_invention4.xml, 27.5 to 30.0 s (shifted by 27 s), right hand: D4 with the thumb, 3 over it
 // onto C4, and the thumb back onto D4 at once. The thumb does not glide under the middle finger
 // toward the thumb's side there, since its next key lies the other way: it came up into the index.
