@@ -1180,6 +1180,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const KeyGeometry& key = kb.key(n.pitch);
       const double on = n.onsetSec;
       double off = std::max(n.offsetSec, on + minPress);
+      // The first frame at or after the onset (frames on the grid k / fps).
+      const double firstFrame = std::ceil(on * cfg.fps - 1e-9) / cfg.fps;
       const double nextOn = k + 1 < list.size() ? piece.notes[list[k + 1]].onsetSec
                                                 : std::numeric_limits<double>::infinity();
       // The same finger plays again: release in time to come back up over the key.
@@ -1194,7 +1196,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double by = std::max(cfg.repeatLiftSec, std::hypot(dx, dy) / cfg.fingerTravelMmPerSec);
         // (Not before the first frame from the onset shows the key down, at any frame rate: a
         // note no frame shows pressed is not seen played.)
-        const double firstFrame = std::ceil(on * cfg.fps - 1e-9) / cfg.fps;
         const double shown = std::min(nextOn - cfg.repeatLiftSec, firstFrame + 0.5 * cfg.keyDownSec + 0.005);
         off = std::min(off, std::max({on + minPress, nextOn - by, shown}));
       }
@@ -1414,7 +1415,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       };
       const bool repeatFromPrev = chained && prevPitch == n.pitch;
       const glm::dvec3 above = repeatFromPrev ? overOwn(pressed, on - prevOff) : over(pressed, cfg.strikeLiftMm);
-      const bool repeatNext = chainNext && k + 1 < list.size() && piece.notes[list[k + 1]].pitch == n.pitch;
+      const bool repeatNext = chainNext && piece.notes[list[k + 1]].pitch == n.pitch;  // (chainNext: a next note)
 
       const auto& solve = solveAt;
       if (!chained) {
@@ -1492,12 +1493,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // The first frame after the onset shows the key as pressed as the strike left it (at any
       // frame rate: between keyframes the pad sags a little as the wrist moves, and a frame up to
       // 1/fps after the strike could show it less than pressed): a hold keyframe there too.
+      // Pressed until just before the release, and at the key top at the release.
+      // (The key passes half its travel on the way up at the offset itself.)
+      const double pressedUntil = std::max(on + 0.5 * (off - on), off - 0.5 * cfg.keyDownSec);
       if (reachedOn) {
-        const double firstFrame = std::ceil(on * cfg.fps - 1e-9) / cfg.fps;
-        const double pressedTill = std::max(on + 0.5 * (off - on), off - 0.5 * cfg.keyDownSec);
         const bool near = std::any_of(holdKeys.begin(), holdKeys.end(),
                                       [&](const Keyframe& h) { return std::abs(h.t - firstFrame) < kMinGapSec; });
-        if (!near && firstFrame > on + kMinGapSec && firstFrame < pressedTill - 0.001) {
+        if (!near && firstFrame > on + kMinGapSec && firstFrame < pressedUntil - 0.001) {
           double e = 0.0;
           const Keyframe kf = solve(firstFrame, heldTarget(firstFrame), e);
           const auto at = std::upper_bound(holdKeys.begin(), holdKeys.end(), kf.t,
@@ -1506,9 +1508,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       for (const Keyframe& kf : holdKeys) push(kf, false);
-      // Pressed until just before the release, and at the key top at the release.
-      // (The key passes half its travel on the way up at the offset itself.)
-      const double pressedUntil = std::max(on + 0.5 * (off - on), off - 0.5 * cfg.keyDownSec);
       const double upAt = std::min(off + 0.5 * cfg.keyDownSec, 0.5 * (off + lift));
       const glm::dvec3 lastHeld = heldTarget(pressedUntil);
       if (pressedUntil > s.keys.back().t + 1e-9) push(solve(pressedUntil, lastHeld, err), false);
