@@ -644,6 +644,62 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
 }
 
 // --- the hand -----------------------------------------------------------------------------------
+// A rolled chord (an arpeggio whose keys are held together): chords of the hand struck one after
+// another, each within kRollStepSec of the last (all within kRollSpanSec), each beyond all the
+// keys before it in one direction, every key before it held on at least holdOnSec past its
+// onset, with no finger twice. The chords in order, grouped: each group is one roll (or one
+// chord alone), to be reached as one chord from its first onset where the hand reaches all of
+// its keys together; chord by chord the hand would move on with each new key and let the
+// first go.
+constexpr double kRollStepSec = 0.07;
+constexpr double kRollSpanSec = 0.3;
+std::vector<std::vector<Chord>> mergeRolls(const std::vector<Chord>& chords, const Piece& piece,
+                                           std::span<const int> fing, double holdOnSec) {
+  std::vector<std::vector<Chord>> groups;
+  groups.reserve(chords.size());
+  double last = 0.0;  // the latest onset in groups.back()
+  int dir = 0;        // groups.back()'s direction: +1 up, -1 down, 0 one chord so far
+  for (const Chord& c : chords) {
+    bool joins = !groups.empty() && c.onsetSec - last <= kRollStepSec &&
+                 c.onsetSec - groups.back().front().onsetSec <= kRollSpanSec;
+    int d = 0;
+    if (joins) {
+      unsigned used = 0;
+      int lo = 128, hi = -1, held = 0, added = 0;
+      for (const Chord& g : groups.back()) {
+        for (int i : g.notes) {
+          if (fing[i] == 0) continue;
+          ++held;
+          used |= 1u << fing[i];
+          lo = std::min(lo, piece.notes[i].pitch);
+          hi = std::max(hi, piece.notes[i].pitch);
+          if (piece.notes[i].offsetSec < c.onsetSec + holdOnSec) joins = false;
+        }
+      }
+      int clo = 128, chi = -1;
+      for (int i : c.notes) {
+        if (fing[i] == 0) continue;
+        ++added;
+        if (used & (1u << fing[i])) joins = false;
+        used |= 1u << fing[i];
+        clo = std::min(clo, piece.notes[i].pitch);
+        chi = std::max(chi, piece.notes[i].pitch);
+      }
+      d = clo > hi ? 1 : chi < lo ? -1 : 0;
+      if (held == 0 || added == 0 || d == 0 || (dir != 0 && d != dir) || held + added > kFingers) joins = false;
+    }
+    if (joins) {
+      groups.back().push_back(c);
+      dir = d;
+    } else {
+      groups.push_back({c});
+      dir = 0;
+    }
+    last = c.onsetSec;
+  }
+  return groups;
+}
+
 void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const Keyboard& kb,
               const HandModel& hand, const MotionConfig& cfg, Motion& out) {
   HandMotion& hm = side == Hand::Right ? out.right : out.left;
@@ -797,8 +853,19 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // once (found by a search outward from the reference position, then bisection of both
     // edges), in place of the per-finger reach model, which cannot tell how far spreading one
     // finger limits the others.
+    // (Rolled chords as one: see mergeRolls.)
+    std::vector<std::vector<Chord>> rollParts = mergeRolls(chords, piece, fing, cfg.keepHeldMinSec);
+    std::vector<Chord> rolls;
+    rolls.reserve(rollParts.size());
+    for (const std::vector<Chord>& g : rollParts) {
+      Chord c = g.front();
+      for (std::size_t k = 1; k < g.size(); ++k) c.notes.insert(c.notes.end(), g[k].notes.begin(), g[k].notes.end());
+      std::stable_sort(c.notes.begin(), c.notes.end(),
+                       [&](int a, int b) { return piece.notes[a].pitch < piece.notes[b].pitch; });
+      rolls.push_back(std::move(c));
+    }
     std::vector<int> chordOf(piece.notes.size(), -1);
-    std::vector<char> replaced(chords.size(), 0);
+    std::vector<char> replaced(rolls.size(), 0);
     std::vector<IntervalConstraint> xs, yawAt, forwardAt;
     // The pressed pad targets of notes ns (the first `struck` pressed pressFraction deep, the
     // rest held keys, a little deeper than holdPressFraction), the wrist height that probes
@@ -821,14 +888,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       }
       return pr;
     };
-    for (std::size_t ci = 0; ci < chords.size(); ++ci) {
+    for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
       std::vector<int> cn;
-      for (int i : chords[ci].notes) {
+      for (int i : rolls[ci].notes) {
         if (fing[i] != 0) cn.push_back(i);
       }
       for (int i : cn) chordOf[i] = static_cast<int>(ci);
       if (cn.size() < 2) continue;
-      const double on = chords[ci].onsetSec;
+      const double on = rolls[ci].onsetSec;
       const std::vector<int> whole = cn;
       auto [targets, zProbe, x0, offMin] = probeOf(cn, cn.size());
       HandPose p = poseAt(w, on, hand);
@@ -884,6 +951,20 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       };
       search();
+      // A roll the hand does not reach as one chord: its chords one by one.
+      if (!found && rollParts[ci].size() > 1) {
+        const std::vector<Chord> g = std::move(rollParts[ci]);
+        const auto at = static_cast<std::ptrdiff_t>(ci);
+        std::vector<std::vector<Chord>> alone;
+        for (const Chord& c : g) alone.push_back({c});
+        rolls.erase(rolls.begin() + at);
+        rolls.insert(rolls.begin() + at, g.begin(), g.end());
+        rollParts.erase(rollParts.begin() + at);
+        rollParts.insert(rollParts.begin() + at, alone.begin(), alone.end());
+        replaced.insert(replaced.begin() + at, g.size() - 1, 0);
+        --ci;  // this index again, now its first chord (unsigned: the loop's ++ci undoes a wrap at 0)
+        continue;
+      }
       // A chord wider than the hand: it plays as many of the notes as it reaches together, the
       // fewest left out, keeping the outer voice (the bass in the left hand, the top in the
       // right), rather than stretching toward all of them and reaching none but one.
@@ -991,9 +1072,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         auto& r = noteRange[static_cast<std::size_t>(c.note)];
         r = {std::max(r.first, c.lo), std::min(r.second, c.hi)};
       }
-      std::vector<std::pair<double, double>> chordRange(chords.size(), {-kInf, kInf});
-      for (std::size_t ci = 0; ci < chords.size(); ++ci) {
-        for (int i : chords[ci].notes) {
+      std::vector<std::pair<double, double>> chordRange(rolls.size(), {-kInf, kInf});
+      for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
+        for (int i : rolls[ci].notes) {
           auto& r = chordRange[ci];
           r = {std::max(r.first, noteRange[i].first), std::min(r.second, noteRange[i].second)};
         }
@@ -1004,8 +1085,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       std::stable_sort(byOnset.begin(), byOnset.end(), [&](int a, int b) {
         return piece.notes[a].onsetSec < piece.notes[b].onsetSec;
       });
-      for (std::size_t ci = 0; ci < chords.size(); ++ci) {
-        const double on = chords[ci].onsetSec;
+      for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
+        const double on = rolls[ci].onsetSec;
         for (; next < byOnset.size() && piece.notes[byOnset[next]].onsetSec < on - kChordWindowSec; ++next) {
           live.push_back(byOnset[next]);
         }
@@ -1013,7 +1094,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (live.empty()) continue;
         std::vector<int> all;
         unsigned usedFingers = 0;
-        for (int i : chords[ci].notes) {
+        for (int i : rolls[ci].notes) {
           if (fing[i] != 0) all.push_back(i), usedFingers |= 1u << fing[i];
         }
         if (all.empty()) continue;
@@ -1061,10 +1142,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec), settle);
     // The hand faces the keyboard square (within yawFreeDeg) at every other chord and note.
     if (!yawAt.empty()) {
-      std::vector<char> turned(chords.size(), 0);
+      std::vector<char> turned(rolls.size(), 0);
       for (const IntervalConstraint& c : yawAt) turned[chordOf[c.note]] = 1;
-      for (std::size_t ci = 0; ci < chords.size(); ++ci) {
-        if (!turned[ci]) yawAt.push_back({chords[ci].onsetSec, chords[ci].onsetSec, -cfg.yawFreeDeg, cfg.yawFreeDeg, -1});
+      for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
+        if (!turned[ci]) yawAt.push_back({rolls[ci].onsetSec, rolls[ci].onsetSec, -cfg.yawFreeDeg, cfg.yawFreeDeg, -1});
       }
       w.yaw = ContainedSpline(earlyRelease(std::move(yawAt), cfg));
     }
@@ -1288,9 +1369,11 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         double lastT = on;
         glm::dvec3 last = wristAt(on);
         double quietT = on;  // the last check skipped: the wrist had hardly moved since lastT
-        // The key let go at time `at` (not before minPressSec after the strike).
+        // The key let go at time `at` (not before minPressSec after the strike, nor before the
+        // first frame from the onset shows it down, as above).
+        const double shownUntil = firstFrame + 0.5 * cfg.keyDownSec + 0.005;
         auto letGo = [&](double at) {
-          const double letGoAt = std::max(on + minPress, at);
+          const double letGoAt = std::max({on + minPress, shownUntil, at});
           if (letGoAt < off) {
             off = letGoAt;
             letGoEarly = true;

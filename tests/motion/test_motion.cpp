@@ -1128,6 +1128,23 @@ TEST(Motion, AThumbCarriedOverAKeyLiftsOnlyClearOfIt) {
   expectThumbLow(m, Hand::Right, 3.24, 3.47);
 }
 
+// Mozart's K. 331/3 (ASAP score), 192.0 to 193.0 s (shifted by 191.5 s), right hand: the octave
+// C#5-C#6, then the rolled chord C#5-E5-A5-C#6 with 1-2-4-5, its keys struck 33 ms apart and held
+// together. The hand takes the position that reaches the four from the first of them; taken
+// note by note, it moved on toward each new key and let the thumb and the index go at once.
+TEST(Motion, ARolledChordIsHeldAsOneChord) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {73, 0.500000, 0.998958, 1}, {85, 0.500000, 0.873958, 5}, {85, 0.875000, 0.998958, 5},
+      {73, 1.000000, 1.498958, 1}, {76, 1.032292, 1.497917, 2}, {81, 1.065625, 1.497917, 4},
+      {85, 1.100000, 1.998958, 5}});
+  expectPlayedCleanly(r);
+  const int want = static_cast<int>((1.45 - 1.12) * m.fps) - 1;  // every frame, all four keys
+  EXPECT_GE(framesPressed(m, Hand::Right, 1, 73, 0.5, 1.12, 1.45), want);
+  EXPECT_GE(framesPressed(m, Hand::Right, 2, 76, 0.5, 1.12, 1.45), want);
+  EXPECT_GE(framesPressed(m, Hand::Right, 4, 81, 0.5, 1.12, 1.45), want);
+  EXPECT_GE(framesPressed(m, Hand::Right, 5, 85, 0.5, 1.12, 1.45), want);
+}
+
 // The largest move of finger f's (1..5) pad from one frame to the next in the hand's frame (the
 // wrist's own move taken away), mm.
 double largestPadStepInHand(const Motion& m, Hand side, int f) {
@@ -1167,6 +1184,26 @@ TEST(Motion, AFingerLettingGoEarlyStillShowsItsKeyDownInAFrame) {
   MotionConfig cfg;
   cfg.fps = 60.0;
   const auto [m, r] = planFingered(p, {5, 2, 2}, cfg);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+}
+
+// prelude.mid (piano-midi.de), 79.5 to 80.3 s (shifted by 79 s), right hand, at 60 frames a
+// second: Ab4-B4-C#5 with 1-2-3, Ab4 held on, then Eb5 with 4 and E5 with the thumb as the hand
+// moves up. The hand soon carries the thumb beyond holding E5 (it lets go 10 ms after the strike),
+// but not before the first frame after the onset shows the key down.
+TEST(Motion, AKeyTheHandCannotHoldStillShowsDownInAFrame) {
+  Piece p;
+  std::vector<int> fingers;
+  for (const auto& n : std::vector<std::array<double, 4>>{
+           {75, 0.570230, 0.761313, 4}, {68, 0.761313, 2.390697, 1}, {71, 0.761313, 1.146214, 2},
+           {73, 0.761313, 0.887497, 3}, {75, 0.855851, 0.983447, 4}, {76, 0.951395, 1.080640, 1},
+           {78, 1.048172, 1.178472, 2}, {80, 1.146214, 1.729390, 3}}) {
+    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Right, n[1], n[2]));
+    fingers.push_back(static_cast<int>(n[3]));
+  }
+  MotionConfig cfg;
+  cfg.fps = 60.0;
+  const auto [m, r] = planFingered(p, fingers, cfg);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
 }
 
