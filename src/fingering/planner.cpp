@@ -47,9 +47,14 @@ inline double crossingCost(int a, int b, double d, const SpeedCostConfig& cfg) {
 
 // --- line chords -----------------------------------------------------------------------------
 std::vector<LineChord> buildLineChords(const Piece& piece, Hand hand, const Keyboard& keyboard,
-                                       double keyWindowSec, double phraseGapSec) {
+                                       double keyWindowSec, double phraseGapSec, int rollSemitones) {
   const double sign = hand == Hand::Left ? -1.0 : 1.0;
-  const std::vector<Chord> grouped = groupChords(piece, hand);
+  std::vector<Chord> grouped = groupChords(piece, hand);
+  if (rollSemitones >= 0) {
+    std::vector<Chord> joined;
+    for (const std::vector<Chord>& g : groupRolls(piece, grouped, rollSemitones)) joined.push_back(joinChords(piece, g));
+    grouped = std::move(joined);
+  }
   std::vector<LineChord> out;
   out.reserve(grouped.size());
   for (const Chord& c : grouped) {
@@ -413,6 +418,13 @@ void makePlayable(std::vector<LineChord>& chords, const Piece& piece, const Hand
   }
 }
 
+// Rolled chords are fingered as one chord up to an octave, and no wider than the hand's widest
+// span (thumb to little finger).
+int rollSemitones(const HandModel& hand, const Keyboard& keyboard) {
+  const double semitoneMm = keyboard.config().whiteKeyPitchMm * 7.0 / 12.0;
+  return std::min(12, static_cast<int>(std::floor(hand.spanMaxMm[0][kFingers - 1] / semitoneMm)));
+}
+
 }  // namespace
 
 std::vector<LineChord> playableLineChords(const Piece& piece, Hand h, const Keyboard& keyboard,
@@ -421,7 +433,7 @@ std::vector<LineChord> playableLineChords(const Piece& piece, Hand h, const Keyb
                                           std::vector<std::string>* concerns) {
   std::vector<LineChord> chords =
       buildLineChords(piece, h, keyboard, opt.speed.thumbOnTonic != 0.0 ? opt.speed.keyWindowSec : 0.0,
-                      opt.speed.phraseGapSec);
+                      opt.speed.phraseGapSec, rollSemitones(hand, keyboard));
   std::vector<int> droppedHere;
   std::vector<std::string> concernsHere;
   makePlayable(chords, piece, hand, opt.speed, dropped ? *dropped : droppedHere,

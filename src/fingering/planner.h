@@ -72,9 +72,12 @@ struct ChordState {
 };
 
 // Builds the chords of one hand in line coordinates, marking phrase openings (phraseGapSec) and
-// the local tonic of stepwise notes (keys over keyWindowSec; 0 = none marked).
+// the local tonic of stepwise notes (keys over keyWindowSec; 0 = none marked). With
+// rollSemitones >= 0, a rolled chord spanning at most that many semitones (music/piece.h:
+// groupRolls) is one chord, fingered as the hand shape that holds it.
 std::vector<LineChord> buildLineChords(const Piece& piece, Hand hand, const Keyboard& keyboard,
-                                       double keyWindowSec = 8.0, double phraseGapSec = 0.4);
+                                       double keyWindowSec = 8.0, double phraseGapSec = 0.4,
+                                       int rollSemitones = -1);
 
 // All valid states of a chord (order, hard span limits, fixed fingers), with their node costs.
 // Chords that no state can play are reduced first by the caller (see planFingering).

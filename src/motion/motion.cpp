@@ -644,62 +644,6 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
 }
 
 // --- the hand -----------------------------------------------------------------------------------
-// A rolled chord (an arpeggio whose keys are held together): chords of the hand struck one after
-// another, each within kRollStepSec of the last (all within kRollSpanSec), each beyond all the
-// keys before it in one direction, every key before it held on at least holdOnSec past its
-// onset, with no finger twice. The chords in order, grouped: each group is one roll (or one
-// chord alone), to be reached as one chord from its first onset where the hand reaches all of
-// its keys together; chord by chord the hand would move on with each new key and let the
-// first go.
-constexpr double kRollStepSec = 0.07;
-constexpr double kRollSpanSec = 0.3;
-std::vector<std::vector<Chord>> mergeRolls(const std::vector<Chord>& chords, const Piece& piece,
-                                           std::span<const int> fing, double holdOnSec) {
-  std::vector<std::vector<Chord>> groups;
-  groups.reserve(chords.size());
-  double last = 0.0;  // the latest onset in groups.back()
-  int dir = 0;        // groups.back()'s direction: +1 up, -1 down, 0 one chord so far
-  for (const Chord& c : chords) {
-    bool joins = !groups.empty() && c.onsetSec - last <= kRollStepSec &&
-                 c.onsetSec - groups.back().front().onsetSec <= kRollSpanSec;
-    int d = 0;
-    if (joins) {
-      unsigned used = 0;
-      int lo = 128, hi = -1, held = 0, added = 0;
-      for (const Chord& g : groups.back()) {
-        for (int i : g.notes) {
-          if (fing[i] == 0) continue;
-          ++held;
-          used |= 1u << fing[i];
-          lo = std::min(lo, piece.notes[i].pitch);
-          hi = std::max(hi, piece.notes[i].pitch);
-          if (piece.notes[i].offsetSec < c.onsetSec + holdOnSec) joins = false;
-        }
-      }
-      int clo = 128, chi = -1;
-      for (int i : c.notes) {
-        if (fing[i] == 0) continue;
-        ++added;
-        if (used & (1u << fing[i])) joins = false;
-        used |= 1u << fing[i];
-        clo = std::min(clo, piece.notes[i].pitch);
-        chi = std::max(chi, piece.notes[i].pitch);
-      }
-      d = clo > hi ? 1 : chi < lo ? -1 : 0;
-      if (held == 0 || added == 0 || d == 0 || (dir != 0 && d != dir) || held + added > kFingers) joins = false;
-    }
-    if (joins) {
-      groups.back().push_back(c);
-      dir = d;
-    } else {
-      groups.push_back({c});
-      dir = 0;
-    }
-    last = c.onsetSec;
-  }
-  return groups;
-}
-
 void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const Keyboard& kb,
               const HandModel& hand, const MotionConfig& cfg, Motion& out) {
   HandMotion& hm = side == Hand::Right ? out.right : out.left;
@@ -853,17 +797,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // once (found by a search outward from the reference position, then bisection of both
     // edges), in place of the per-finger reach model, which cannot tell how far spreading one
     // finger limits the others.
-    // (Rolled chords as one: see mergeRolls.)
-    std::vector<std::vector<Chord>> rollParts = mergeRolls(chords, piece, fing, cfg.keepHeldMinSec);
+    // A rolled chord is reached as one chord from its first onset, where the hand reaches all of
+    // its keys together (music/piece.h: groupRolls); chord by chord the hand would move on with
+    // each new key and let the first go.
+    std::vector<std::vector<Chord>> rollParts = groupRolls(piece, chords, 127, fing);
     std::vector<Chord> rolls;
     rolls.reserve(rollParts.size());
-    for (const std::vector<Chord>& g : rollParts) {
-      Chord c = g.front();
-      for (std::size_t k = 1; k < g.size(); ++k) c.notes.insert(c.notes.end(), g[k].notes.begin(), g[k].notes.end());
-      std::stable_sort(c.notes.begin(), c.notes.end(),
-                       [&](int a, int b) { return piece.notes[a].pitch < piece.notes[b].pitch; });
-      rolls.push_back(std::move(c));
-    }
+    for (const std::vector<Chord>& g : rollParts) rolls.push_back(joinChords(piece, g));
     std::vector<int> chordOf(piece.notes.size(), -1);
     std::vector<char> replaced(rolls.size(), 0);
     std::vector<IntervalConstraint> xs, yawAt, forwardAt;

@@ -2,6 +2,7 @@
 // Sections: Hand, Note, PedalEvent, Piece, Chord grouping.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -60,5 +61,20 @@ struct Chord {
 // `windowSec` of the chord's first onset. Chords are in onset order; duplicates of a pitch inside a
 // chord are kept as separate notes (each is played).
 std::vector<Chord> groupChords(const Piece& piece, Hand hand, double windowSec = kChordWindowSec);
+
+// Rolled chords (arpeggios whose keys are held together): consecutive chords of one hand, each
+// struck within kRollStepSec of the last (all within kRollSpanSec of the first), each wholly above
+// (or wholly below) every key before it, the same way throughout, and every key held on at least
+// kRollHeldSec past the last onset. A roll of more than five keys, or spanning more than
+// maxSemitones, stays its chords one by one. With `fingers` (per note of the piece, 0 = none),
+// only fingered notes count, and a roll with a finger twice stays its chords too. The chords in
+// order, grouped: one group per roll, or per chord alone.
+inline constexpr double kRollStepSec = 0.07;
+inline constexpr double kRollSpanSec = 0.3;
+inline constexpr double kRollHeldSec = 0.1;
+std::vector<std::vector<Chord>> groupRolls(const Piece& piece, const std::vector<Chord>& chords,
+                                           int maxSemitones, std::span<const int> fingers = {});
+// A group's chords as one chord: the first onset, all the notes by ascending pitch.
+Chord joinChords(const Piece& piece, const std::vector<Chord>& group);
 
 }  // namespace kenban

@@ -64,6 +64,38 @@ TEST(Planner, CMajorScaleLeftHandAscendingIsTheTextbookFingering) {
             (std::vector<int>{5, 4, 3, 2, 1, 3, 2, 1, 4, 3, 2, 1, 3, 2, 1}));
 }
 
+// Mozart's K. 331/3 (ASAP score), 192.5 to 194.0 s, right hand: the rolled A major chord
+// C#5-E5-A5-C#6 twice, its keys struck 33 ms apart and held together. Each roll is fingered as
+// the chord it is, 1-2-4-5, no finger taken twice while its key still sounds; note by note the
+// second came out 2-1-2-4.
+TEST(Planner, ARolledChordIsFingeredAsOneChord) {
+  Piece p;
+  for (const double t : {0.5, 1.5}) {
+    int k = 0;
+    for (const int pitch : {73, 76, 81, 85}) {
+      Note n;
+      n.pitch = pitch;
+      n.hand = Hand::Right;
+      n.onsetSec = t + 0.033 * k++;
+      n.offsetSec = t + 0.499;
+      p.notes.push_back(n);
+    }
+  }
+  PlanResult r = planFingering(p, Keyboard(), defaultHandModel());
+  EXPECT_EQ(fingersOf(p, r, Hand::Right), (std::vector<int>{1, 2, 4, 5, 1, 2, 4, 5}));
+  // Not a roll: the last key let go at once (a held note and a passing one), or wider than an
+  // octave; these keep their chords one by one.
+  const std::vector<Chord> chords = groupChords(p, Hand::Right);
+  EXPECT_EQ(groupRolls(p, chords, 12).size(), 2u);
+  EXPECT_EQ(groupRolls(p, chords, 11).size(), chords.size());
+  Piece passing = p;
+  passing.notes[3].offsetSec = passing.notes[3].onsetSec + 0.08;
+  const std::vector<std::vector<Chord>> g = groupRolls(passing, groupChords(passing, Hand::Right), 12);
+  ASSERT_EQ(g.size(), 5u);
+  EXPECT_EQ(g[0].size(), 1u);
+  EXPECT_EQ(g[4].size(), 4u);
+}
+
 TEST(Planner, BothHandsArePlannedIndependently) {
   Piece rh = line(cMajorUp(60, 2), Hand::Right);
   Piece lh = line(cMajorUp(48, 2), Hand::Left);
