@@ -135,11 +135,15 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
     double t0, t1;
     int pitch;
   };
+  // (A key struck again while an earlier note on it sounds is held on by the new strike to the
+  // later end: keyHeldUntil, motion.h.)
   std::array<std::array<std::vector<Window>, kFingers>, 2> own;
+  const std::vector<double> heldUntil = keyHeldUntil(piece);
   for (int i = 0; i < static_cast<int>(piece.notes.size()); ++i) {
     const Note& n = piece.notes[i];
     if (fingers[i] < 1 || fingers[i] > 5 || (n.hand != Hand::Right && n.hand != Hand::Left)) continue;
-    own[n.hand == Hand::Left][fingers[i] - 1].push_back({n.onsetSec - 0.2, n.offsetSec + 0.2, n.pitch});
+    own[n.hand == Hand::Left][fingers[i] - 1].push_back(
+        {n.onsetSec - 0.2, std::max(n.offsetSec, heldUntil[i]) + 0.2, n.pitch});
   }
   for (auto& h : own) {
     for (auto& v : h) std::sort(v.begin(), v.end(), [](const Window& a, const Window& b) { return a.t0 < b.t0; });

@@ -2006,6 +2006,29 @@ HandModel withCollisionFreeSpreads(const HandModel& hand) {
   return m;
 }
 
+std::vector<double> keyHeldUntil(const Piece& piece, const MotionConfig& config) {
+  std::vector<double> until(piece.notes.size());
+  std::vector<int> order(piece.notes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    order[i] = static_cast<int>(i);
+    until[i] = piece.notes[i].offsetSec;
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const Note& x = piece.notes[a];
+    const Note& y = piece.notes[b];
+    return x.pitch != y.pitch ? x.pitch < y.pitch : x.onsetSec < y.onsetSec;
+  });
+  for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+    const int a = order[k], b = order[k + 1];
+    const Note& na = piece.notes[a];
+    const Note& nb = piece.notes[b];
+    if (nb.pitch != na.pitch || nb.onsetSec <= na.onsetSec || until[a] <= nb.onsetSec) continue;
+    until[b] = std::max(until[b], until[a]);
+    until[a] = std::max(na.onsetSec + config.minPressSec, std::min(until[a], nb.onsetSec - config.repeatLiftSec));
+  }
+  return until;
+}
+
 Motion planMotion(const Piece& piece, std::span<const int> fingers, const Keyboard& keyboard,
                   const HandModel& modelHand, const MotionConfig& config) {
   const HandModel hand = withCollisionFreeSpreads(modelHand);
@@ -2023,24 +2046,11 @@ Motion planMotion(const Piece& piece, std::span<const int> fingers, const Keyboa
   const long last = static_cast<long>(std::ceil(end * config.fps));
   for (long k = first; k <= last; ++k) m.frameTimes.push_back(static_cast<double>(k) / config.fps);
   // A key struck again while its note still sounds (overlapping notes of one pitch, common in
-  // performed MIDI) is let go first: the finger that holds it comes up repeatLiftSec before the
-  // next strike, so that two fingers never press one key.
+  // performed MIDI) is let go first, so that two fingers never press one key; the new strike
+  // holds it on (keyHeldUntil).
   Piece trimmed = piece;
-  {
-    std::vector<int> order(piece.notes.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      const Note& x = piece.notes[a];
-      const Note& y = piece.notes[b];
-      return x.pitch != y.pitch ? x.pitch < y.pitch : x.onsetSec < y.onsetSec;
-    });
-    for (std::size_t k = 0; k + 1 < order.size(); ++k) {
-      Note& a = trimmed.notes[order[k]];
-      const Note& b = piece.notes[order[k + 1]];
-      if (b.pitch != a.pitch || b.onsetSec <= a.onsetSec || a.offsetSec <= b.onsetSec) continue;
-      a.offsetSec = std::max(a.onsetSec + config.minPressSec, std::min(a.offsetSec, b.onsetSec - config.repeatLiftSec));
-    }
-  }
+  const std::vector<double> until = keyHeldUntil(piece, config);
+  for (std::size_t i = 0; i < trimmed.notes.size(); ++i) trimmed.notes[i].offsetSec = until[i];
   planHand(trimmed, fingers, Hand::Right, keyboard, hand, config, m);
   planHand(trimmed, fingers, Hand::Left, keyboard, hand, config, m);
   return m;

@@ -185,6 +185,13 @@ struct Motion {
 Motion planMotion(const Piece& piece, std::span<const int> fingers, const Keyboard& keyboard,
                   const HandModel& hand, const MotionConfig& config = {});
 
+// How long each note's key is held down as the motion plays it (per note of the piece, s): to
+// its offset, except where the same key is struck again while the note sounds. Then the key
+// comes up repeatLiftSec before the new strike (not sooner than minPressSec after its own), and
+// the new strike holds it on to the later of the two ends: a voice held on under a repeated key,
+// such as the fugue's pedal point touched by the voice above it, stays down.
+std::vector<double> keyHeldUntil(const Piece& piece, const MotionConfig& config = {});
+
 // The hand the motion is planned with: `hand` with each finger's spread range (fingers 2-5)
 // narrowed to where it clears its neighbours' capsules, they turned away from it as far as they
 // go, all fingers in their reference flexion. The check measures against the model's own ranges.

@@ -1145,6 +1145,25 @@ TEST(Motion, ARolledChordIsHeldAsOneChord) {
   EXPECT_GE(framesPressed(m, Hand::Right, 5, 85, 0.5, 1.12, 1.45), want);
 }
 
+// bach_846.mid (piano-midi.de), the fugue's last bars from 205.0 s (shifted by 204.7 s), left
+// hand: the pedal point C3 held 20 s (finger 3), the voice above it striking C3 again at once
+// (finger 5) and going on up D3-E3-F3 with 4-3-2. The little finger holds the key it struck
+// again on as the pedal point sounds, while it reaches, and that is no accidental press; before,
+// the key came up with the repeated note's end.
+TEST(Motion, AKeyStruckAgainUnderAHeldNoteStaysDown) {
+  const auto [m, r] = planNotes(Hand::Left, {
+      {48, 0.487411, 20.858424, 3}, {48, 1.013819, 1.540227, 5}, {50, 1.540227, 2.066635, 4},
+      {52, 2.066635, 2.593043, 3}, {53, 2.593043, 3.369451, 2}, {55, 3.369451, 3.509637, 1},
+      {53, 3.509637, 3.649824, 2}, {52, 3.649824, 4.132281, 3}, {57, 4.176140, 4.702456, 1}});
+  expectPlayedCleanly(r);
+  EXPECT_GE(framesPressed(m, Hand::Left, 5, 48, 0.5, 1.6, 4.7), static_cast<int>((4.7 - 1.6) * m.fps) - 1);
+  Piece twice;
+  twice.notes = {note(48, Hand::Left, 0.5, 20.0), note(48, Hand::Left, 1.0, 1.5)};
+  const std::vector<double> until = keyHeldUntil(twice);
+  EXPECT_NEAR(until[0], 1.0 - MotionConfig{}.repeatLiftSec, 1e-12);
+  EXPECT_DOUBLE_EQ(until[1], 20.0);
+}
+
 // The largest move of finger f's (1..5) pad from one frame to the next in the hand's frame (the
 // wrist's own move taken away), mm.
 double largestPadStepInHand(const Motion& m, Hand side, int f) {
