@@ -90,12 +90,13 @@ nlohmann::json checkJson(const MotionCheckReport& r) {
 }
 
 std::string checkText(const MotionCheckReport& r) {
-  char buf[512];
+  char buf[768];
   std::snprintf(buf, sizeof buf,
                 "motion check\n"
                 "  key-press accuracy   %6.2f %%  (%d of %d notes)\n"
                 "  frame key-press F1   %8.4f  (precision %.4f, recall %.4f, %d frames)\n"
-                "  ... at most          %8.4f  (each hand holding five keys within its widest span)\n"
+                "  ... at most          %8.4f  (each hand holding five keys within its widest span, each until\n"
+                "                                it strikes a key beyond that span or the same key again)\n"
                 "  non-finite frames    %6ld\n"
                 "  joint-limit breaks   %6ld\n"
                 "  finger collisions    %6ld  (and %ld thumb-under contacts, not counted)\n"

@@ -196,18 +196,49 @@ MotionCheckReport checkMotion(const Piece& piece, std::span<const int> fingers, 
     }
     return best;
   };
+  // Per note, the last moment any motion could hold its key: its release, or sooner, where its
+  // hand strikes a key beyond the widest span from it, or its key again (a key let go sounds
+  // again when pressed, so it is not pressed again silently).
+  std::vector<double> holdableUntil(nn);
+  {
+    std::array<std::vector<int>, 2> byOnset;
+    for (std::size_t i = 0; i < nn; ++i) {
+      holdableUntil[i] = piece.notes[i].offsetSec;
+      const Note& n = piece.notes[i];
+      if (fingers[i] >= 1 && kb.contains(n.pitch) && (n.hand == Hand::Right || n.hand == Hand::Left)) {
+        byOnset[n.hand == Hand::Left].push_back(static_cast<int>(i));
+      }
+    }
+    for (std::vector<int>& v : byOnset) {
+      std::sort(v.begin(), v.end(), [&](int a, int b) { return piece.notes[a].onsetSec < piece.notes[b].onsetSec; });
+      for (std::size_t a = 0; a < v.size(); ++a) {
+        const Note& na = piece.notes[v[a]];
+        const double xa = kb.key(na.pitch).lateralMm;
+        double& until = holdableUntil[v[a]];
+        for (std::size_t b = a + 1; b < v.size() && piece.notes[v[b]].onsetSec < until; ++b) {
+          const Note& nb = piece.notes[v[b]];
+          if (nb.onsetSec < na.onsetSec + kChordWindowSec) continue;
+          if (nb.pitch == na.pitch || std::abs(kb.key(nb.pitch).lateralMm - xa) > widest) until = nb.onsetSec;
+        }
+      }
+    }
+  }
   for (std::size_t f = 0; f < nf; ++f) {
     std::set<int> down;      // keys pressed by pads
     std::set<int> expected;  // keys of the notes sounding
     for (int i : sounding[f]) expected.insert(piece.notes[i].pitch);
     {
-      std::set<int> ofHand[2];
-      for (int i : sounding[f]) ofHand[piece.notes[i].hand == Hand::Left ? 1 : 0].insert(piece.notes[i].pitch);
+      std::set<int> ofHand[2], still[2];  // the hand's sounding keys; those it may still hold
+      for (int i : sounding[f]) {
+        const int h = piece.notes[i].hand == Hand::Left ? 1 : 0;
+        ofHand[h].insert(piece.notes[i].pitch);
+        if (motion.frameTimes[f] < holdableUntil[i]) still[h].insert(piece.notes[i].pitch);
+      }
       std::size_t all = 0, held = 0;
-      for (const std::set<int>& keys : ofHand) {
+      for (int h = 0; h < 2; ++h) {
         std::vector<double> xs;
-        for (int k : keys) xs.push_back(kb.key(k).lateralMm);
-        all += xs.size();
+        for (int k : still[h]) xs.push_back(kb.key(k).lateralMm);
+        all += ofHand[h].size();
         held += holdable(xs);
       }
       if (all > 0) {

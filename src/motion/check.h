@@ -42,8 +42,11 @@ struct MotionCheckReport {
   int framesScored = 0;
   // The most frame F1 any motion of these hands could reach: per frame, each hand holds at most
   // five of its sounding keys, within its widest span (thumb to little finger, plus a white
-  // key's width for where the pads lie on their keys), and presses nothing else. A bound, not a
-  // target: where it is low the piece holds more keys in one hand than a hand can.
+  // key's width for where the pads lie on their keys), and presses nothing else; and a key is
+  // held at most until its hand strikes a key beyond that span from it, or the same key again
+  // (let go, a key sounds again when pressed). A bound, not a target: where it is low the piece
+  // holds more keys in one hand than a hand can, or holds keys (as the pedal would) while the
+  // hand plays far from them.
   double f1Bound = 1.0;
   // Key-frames missed (a note's key not down in a frame where the note sounds), by cause, first
   // that applies: the key is struck again soon (it comes up first); the note's finger moves to

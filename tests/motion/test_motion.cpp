@@ -867,7 +867,8 @@ TEST(Motion, AFingerLetsGoBeforeTheThumbPassesUnderOntoItsKey) {
 
 // The check's F1 bound: six keys held together in the right hand (five can be held) and two in
 // the left three octaves apart (one can): at most 6 of 8 keys down in every frame, F1 at most
-// 2 (3/4) / (1 + 3/4) = 6/7, and the motion's F1 no higher. A scale: 1.
+// 2 (3/4) / (1 + 3/4) = 6/7, and the motion's F1 no higher. A scale: 1. A key held while its hand
+// plays beyond its span: not held from then on.
 TEST(MotionCheck, TheF1BoundCountsTheKeysAHandCanHold) {
   Piece p;
   std::vector<int> fingers;
@@ -887,6 +888,12 @@ TEST(MotionCheck, TheF1BoundCountsTheKeysAHandCanHold) {
                                                 {65, 1.25, 1.5, 1}, {67, 1.5, 1.75, 2}});
   EXPECT_DOUBLE_EQ(rs.f1Bound, 1.0);
   EXPECT_LT(rs.f1, 1.0);
+  // C2 held 2 s in the left hand, which strikes C5 (three octaves up) at 1.0 s: no hand holds C2
+  // from then on. Frames: 0.5-1.0 s C2 (1), 1.0-1.5 s C2 and C5, one held (2/3), 1.5-2.5 s C2,
+  // which no motion holds (0): (60 + 60 * 2/3) / 240 = 5/12.
+  const auto [mp, rp] = planNotes(Hand::Left, {{36, 0.5, 2.5, 5}, {72, 1.0, 1.5, 1}});
+  EXPECT_NEAR(rp.f1Bound, 5.0 / 12.0, 1e-9);
+  EXPECT_LE(rp.f1, rp.f1Bound + 1e-9);
 }
 
 // Crossings: where a finger comes down over the held thumb, or the thumb passes under a held
