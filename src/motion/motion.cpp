@@ -806,6 +806,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     for (const std::vector<Chord>& g : rollParts) rolls.push_back(joinChords(piece, g));
     std::vector<int> chordOf(piece.notes.size(), -1);
     std::vector<char> replaced(rolls.size(), 0);
+    // Per note: the roll it belongs to where the hand does not reach that roll whole (an index
+    // of its first chord in `rolls`), else -1. The hand moves on through such a roll: it keeps no
+    // earlier key of it held as it strikes the next (see keepHeld below).
+    std::vector<int> splitRoll(piece.notes.size(), -1);
     std::vector<IntervalConstraint> xs, yawAt, forwardAt;
     // The pressed pad targets of notes ns (the first `struck` pressed pressFraction deep, the
     // rest held keys, a little deeper than holdPressFraction), the wrist height that probes
@@ -902,6 +906,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         rollParts.erase(rollParts.begin() + at);
         rollParts.insert(rollParts.begin() + at, alone.begin(), alone.end());
         replaced.insert(replaced.begin() + at, g.size() - 1, 0);
+        for (const Chord& c : g) {
+          for (int i : c.notes) splitRoll[i] = static_cast<int>(at);
+        }
         --ci;  // this index again, now its first chord (unsigned: the loop's ++ci undoes a wrap at 0)
         continue;
       }
@@ -1040,7 +1047,12 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (all.empty()) continue;
         const std::size_t own = all.size();
         std::pair<double, double> common = chordRange[ci];
+        // (Not the earlier keys of a roll too wide to hold whole: held while the next is struck,
+        // the hand stood over them and then leapt to the last key in a frame or two; it moves on
+        // through the roll instead, as a pianist's does.)
+        const int rollHere = splitRoll[all.front()];
         for (int i : live) {
+          if (rollHere >= 0 && splitRoll[i] == rollHere) continue;
           if (usedFingers & (1u << fing[i])) continue;
           bool samePitch = false;
           for (int j : all) samePitch |= piece.notes[j].pitch == piece.notes[i].pitch;

@@ -1171,6 +1171,27 @@ TEST(Motion, AKeyStruckAgainUnderAHeldNoteStaysDown) {
   EXPECT_DOUBLE_EQ(until[1], 20.0);
 }
 
+// prelude.mid (piano-midi.de), 115.3 to 117.3 s (shifted by 115 s), left hand: two rolls of a
+// tenth and more, A3-E4-C5 (5-2-1) and A2-E3-C#4 (5-3-2), their keys 35 ms apart. No hand holds
+// either whole; the hand moves on through each roll as it strikes it. Holding each key as it
+// struck the next, it stood over the first ones and then leapt 73 mm in a frame to the last
+// (8.7 m/s); now 48 mm (5.8 m/s: each key's own range still holds the hand a little while).
+TEST(Motion, AHandMovesOnThroughARollTooWideToHold) {
+  const auto [m, r] = planNotes(Hand::Left, {
+      {57, 0.409477, 2.099704, 5}, {64, 0.444477, 2.099704, 2}, {72, 0.479477, 2.099704, 1},
+      {45, 2.099704, 3.763681, 5}, {52, 2.134704, 3.763681, 3}, {61, 2.169704, 3.763681, 2}});
+  expectPlayedCleanly(r);
+  // Frame to frame, from each roll's first key to its last (m/s).
+  double most = 0.0;
+  for (std::size_t fi = 1; fi < m.frameTimes.size(); ++fi) {
+    const double t = m.frameTimes[fi];
+    if ((t > 0.41 && t <= 0.48) || (t > 2.10 && t <= 2.17)) {
+      most = std::max(most, std::abs(m.left.frames[fi][0] - m.left.frames[fi - 1][0]) * m.fps / 1000.0);
+    }
+  }
+  EXPECT_LT(most, 7.0);
+}
+
 // The largest move of finger f's (1..5) pad from one frame to the next in the hand's frame (the
 // wrist's own move taken away), mm.
 double largestPadStepInHand(const Motion& m, Hand side, int f) {
