@@ -1306,7 +1306,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           reachedOn = true;
         }
       }
-      if (!reachedOn) off = std::max(on + minPress, std::min(off, on + 2 * minPress));
+      // (Held into the first frame after the onset all the same, as every strike is.)
+      const double shownUntil = firstFrame + 0.5 * cfg.keyDownSec + 0.005;
+      if (!reachedOn) off = std::max(on + minPress, std::min(off, std::max(on + 2 * minPress, shownUntil)));
       bool letGoEarly = false;  // the hand moved on and took the key from the finger
       std::vector<std::pair<double, glm::dvec3>> holdAt;  // (from time, target), in time order
       holdAt.push_back({on, pressed});
@@ -1323,7 +1325,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         double quietT = on;  // the last check skipped: the wrist had hardly moved since lastT
         // The key let go at time `at` (not before minPressSec after the strike, nor before the
         // first frame from the onset shows it down, as above).
-        const double shownUntil = firstFrame + 0.5 * cfg.keyDownSec + 0.005;
         auto letGo = [&](double at) {
           const double letGoAt = std::max({on + minPress, shownUntil, at});
           if (letGoAt < off) {

@@ -281,6 +281,22 @@ TEST(MotionCheck, AHeldKeyIsKeptBySlidingFrontToBack) {
   EXPECT_LT(heldFrames(e, near), want / 2);
 }
 
+// bach_847.mid (piano-midi.de) at 30 frames a second: Eb3 at 20.38 s (left hand, ring finger)
+// is 0.9 mm short of its strike point from where the hand is. Struck as well as it can be and let
+// go at once, it was let go before the first frame after its onset, which showed it 60 % down;
+// it is held into that frame, as every strike is.
+TEST(MotionCheck, AStrikeThatFallsShortStillShowsDownInAFrame) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const HandModel& hand = defaultHandModel();
+  const Keyboard kb = loadKeyboard("");
+  const Planned x = planFile(corpus / "scores/piano-midi.de/bach_847.mid", hand);
+  MotionConfig cfg;
+  cfg.fps = 30.0;
+  const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand, cfg);
+  const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
+  EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+}
+
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame
 // F1 at least 0.98, no joint beyond its range; where the small hand falls short of a key, the
 // motion says so (printed here).
