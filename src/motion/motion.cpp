@@ -1197,7 +1197,13 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       return piece.notes[a].onsetSec < piece.notes[b].onsetSec;
     });
   }
-  for (int f = 0; f < kFingers; ++f) {
+  // (The thumb last: it may let go with the other keys of its chord, see thumbWithChordMps.)
+  std::vector<double> takenAt(piece.notes.size(), std::numeric_limits<double>::infinity());  // let go early, by the hand
+  std::vector<int> chordIndex(piece.notes.size(), -1);
+  for (std::size_t ci = 0; ci < chords.size(); ++ci) {
+    for (int i : chords[ci].notes) chordIndex[i] = static_cast<int>(ci);
+  }
+  for (const int f : {1, 2, 3, 4, 0}) {
     std::vector<int>& list = byFinger[f];
     double freeFrom = -std::numeric_limits<double>::infinity();
     // Notes of one finger close together (less than a release and a lead apart) share one
@@ -1335,6 +1341,14 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         };
         // The last check is at the end of the hold, the last moment the key is pressed (the hand
         // often sets off in its last moments).
+        if (f == 0 && chordIndex[i] >= 0) {
+          double taken = std::numeric_limits<double>::infinity();
+          for (int j : chords[static_cast<std::size_t>(chordIndex[i])].notes) {
+            if (j != i && std::abs(piece.notes[j].offsetSec - n.offsetSec) <= 0.01) taken = std::min(taken, takenAt[j]);
+          }
+          const double toThumb = side == Hand::Right ? -1.0 : 1.0;
+          if (taken < off && w.x.slope(taken) * toThumb > 1000.0 * cfg.thumbWithChordMps) letGo(taken);
+        }
         const double holdEnd = off - 0.5 * cfg.keyDownSec;
         // Checked every 10 ms, and as often as every 4 ms where the wrist moves fast (a hold
         // keyframe every holdMoveMm of wrist travel keeps the pad on its key in between).
@@ -1608,6 +1622,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       // starts after that.)
       ownKeys[f].push_back({std::min(start, downFrom), std::max(end, off), n.pitch});
       chained = chainNext;
+      if (letGoEarly) takenAt[i] = off;
       prevPitch = n.pitch;
       prevOff = off;
       if (!chained) {

@@ -123,6 +123,11 @@ struct MotionConfig {
   // A thumb holding its key lets it go where the hand moves across the keys faster than this
   // (laterally, m/s; not in the first 2 minPressSec): the hand is on its way elsewhere.
   double thumbLetGoMps = 2.0;
+  // A thumb holding its key in a chord whose other keys (struck with it, released with it as
+  // written) the moving hand has taken from their fingers lets its key go with the first of them,
+  // where the hand is then moving toward the thumb's side faster than this (m/s): held on, the
+  // thumb is drawn in under the palm, into the fingers beside it.
+  double thumbWithChordMps = 1.0;
   // A key let go early, where the hand moves on, is left quickly: the pad is over its key top
   // this soon after the release (else 30 ms), before the hand carries it across the next keys.
   double letGoLiftSec = 0.015;

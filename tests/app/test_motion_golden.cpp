@@ -183,10 +183,10 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Every note is struck: key-press accuracy 100 %, and no finger presses a key it is not
-  // playing. Guards against losing ground on the rest (the figures of this version: 5 colliding
-  // finger pairs x frames out of about 410,000 frames; peak hand speed 8.8 m/s).
+  // playing. Guards against losing ground on the rest (the figures of this version: 3 colliding
+  // finger pairs x frames out of about 410,000 frames; peak hand speed 6.7 m/s).
   EXPECT_EQ(accurate, notes);
-  EXPECT_LE(collisions, 8);
+  EXPECT_LE(collisions, 5);
   EXPECT_EQ(accidental, 0);
   EXPECT_LE(peak, 12.0);
 }
@@ -295,6 +295,25 @@ TEST(MotionCheck, AStrikeThatFallsShortStillShowsDownInAFrame) {
   const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand, cfg);
   const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
+}
+
+// A thumb held in a chord whose other keys the moving hand has taken lets go with them where the
+// hand moves toward the thumb's side: held on, it was drawn in under the palm into the index.
+// mozart_sonfacile.mxl at 81.98 s, left hand: C3-G3-Bb3 (5-2-1) left for F4, the index let go
+// first, the thumb still on Bb3. Chopin's op. 10/3 (ASAP score) at 110.94 s, right hand: B4-Eb5
+// (1-4) left for Eb4-F#4 below, Eb5 let go first. Both played with no finger touching another.
+TEST(MotionCheck, AThumbLetsGoWithTheChordTheHandLeaves) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const HandModel& hand = defaultHandModel();
+  const Keyboard kb = loadKeyboard("");
+  for (const char* rel : {"scores/pianoplayer-musicxml/mozart_sonfacile.mxl",
+                          "performances/asap/Chopin/Etudes_op_10/3/midi_score.mid"}) {
+    const Planned x = planFile(corpus / rel, hand);
+    const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand);
+    const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
+    EXPECT_EQ(r.collisions, 0) << rel << (r.collisionExamples.empty() ? "" : ": " + r.collisionExamples[0]);
+    EXPECT_EQ(r.notesAccurate, r.notes) << rel;
+  }
 }
 
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame
