@@ -1316,6 +1316,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       const double shownUntil = firstFrame + 0.5 * cfg.keyDownSec + 0.005;
       if (!reachedOn) off = std::max(on + minPress, std::min(off, std::max(on + 2 * minPress, shownUntil)));
       bool letGoEarly = false;  // the hand moved on and took the key from the finger
+      bool flown = false;       // ... a thumb, as the hand flew across the keys (thumbLetGoMps)
       std::vector<std::pair<double, glm::dvec3>> holdAt;  // (from time, target), in time order
       holdAt.push_back({on, pressed});
       // The held posture is solved again every holdStepSec, and sooner where the wrist has moved
@@ -1388,6 +1389,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
               (std::abs(w.x.slope(mid)) > flying ? hi : lo) = mid;
             }
             letGo(lo);
+            flown = letGoEarly;
             break;
           }
           const glm::dvec3 cur = holdAt.back().second;
@@ -1603,7 +1605,15 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double glideAt = lift + 0.5 * (end - lift);
         if (glideAt > s.keys.back().t + 1e-9 && glideAt < end - 1e-9) push(solve(glideAt, *passUnder, err), false);
       } else if (lift > off + 1e-9 && lift < end - 1e-9) {
-        const Keyframe kLift = solve(lift, repeatNext ? overOwn(lastHeld, nextOn - off) : over(lastHeld, cfg.strikeLiftMm), err);
+        // (A thumb the flying hand took off its key lifts where the hand carries it, not over the
+        // key left behind: over that key, it would reach in under the palm toward the fingers
+        // and then swing back out through them, or fly up over them.)
+        glm::dvec3 liftFrom = lastHeld;
+        if (f == 0 && flown) {
+          liftFrom.x += w.x.value(lift) - w.x.value(off);
+          liftFrom.y += w.y.value(lift) - w.y.value(off);
+        }
+        const Keyframe kLift = solve(lift, repeatNext ? overOwn(liftFrom, nextOn - off) : over(liftFrom, cfg.strikeLiftMm), err);
         pushClear(kLift, lastHeld);
         push(kLift, false);
       }

@@ -183,10 +183,10 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Every note is struck: key-press accuracy 100 %, and no finger presses a key it is not
-  // playing. Guards against losing ground on the rest (the figures of this version: 3 colliding
-  // finger pairs x frames out of about 410,000 frames; peak hand speed 6.7 m/s).
+  // playing. Guards against losing ground on the rest (the figures of this version: 1 colliding
+  // finger pair x frame out of about 410,000 frames; peak hand speed 6.7 m/s).
   EXPECT_EQ(accurate, notes);
-  EXPECT_LE(collisions, 5);
+  EXPECT_LE(collisions, 3);
   EXPECT_EQ(accidental, 0);
   EXPECT_LE(peak, 12.0);
 }
@@ -308,6 +308,25 @@ TEST(MotionCheck, AThumbLetsGoWithTheChordTheHandLeaves) {
   const Keyboard kb = loadKeyboard("");
   for (const char* rel : {"scores/pianoplayer-musicxml/mozart_sonfacile.mxl",
                           "performances/asap/Chopin/Etudes_op_10/3/midi_score.mid"}) {
+    const Planned x = planFile(corpus / rel, hand);
+    const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand);
+    const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
+    EXPECT_EQ(r.collisions, 0) << rel << (r.collisionExamples.empty() ? "" : ": " + r.collisionExamples[0]);
+    EXPECT_EQ(r.notesAccurate, r.notes) << rel;
+  }
+}
+
+// A thumb that the hand, flying across the keys, takes off its key lifts where the hand carries
+// it, not over the key it left: menuet.mid at 95.53 s, right hand, E5 with the thumb and then
+// B4-E5 with 2-5 an octave's move away (over E5 it reached in under the palm and swung back out
+// through the index coming down onto B4); claire_de_lune.mid at 131.36 s, left hand, the ring
+// finger crossing over the thumb onto F#4 as the hand moves up. No finger touches another in
+// either piece.
+TEST(MotionCheck, AThumbTheFlyingHandTakesLiftsWhereTheHandCarriesIt) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  const HandModel& hand = defaultHandModel();
+  const Keyboard kb = loadKeyboard("");
+  for (const char* rel : {"scores/piano-midi.de/menuet.mid", "scores/piano-midi.de/claire_de_lune.mid"}) {
     const Planned x = planFile(corpus / rel, hand);
     const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand);
     const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
