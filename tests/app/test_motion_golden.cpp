@@ -302,18 +302,24 @@ TEST(MotionCheck, AStrikeThatFallsShortStillShowsDownInAFrame) {
 // mozart_sonfacile.mxl at 81.98 s, left hand: C3-G3-Bb3 (5-2-1) left for F4, the index let go
 // first, the thumb still on Bb3. Chopin's op. 10/3 (ASAP score) at 110.94 s, right hand: B4-Eb5
 // (1-4) left for Eb4-F#4 below, Eb5 let go first. Both played with no finger touching another.
-TEST(MotionCheck, AThumbLetsGoWithTheChordTheHandLeaves) {
-  KENBAN_REQUIRE_CORPUS(corpus);
+// Each corpus file (a path under `corpus`), medium hand: every note struck, no finger touching
+// another.
+void expectPlayedWithoutContact(const std::filesystem::path& corpus, std::initializer_list<const char*> files) {
   const HandModel& hand = defaultHandModel();
   const Keyboard kb = loadKeyboard("");
-  for (const char* rel : {"scores/pianoplayer-musicxml/mozart_sonfacile.mxl",
-                          "performances/asap/Chopin/Etudes_op_10/3/midi_score.mid"}) {
+  for (const char* rel : files) {
     const Planned x = planFile(corpus / rel, hand);
     const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand);
     const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
     EXPECT_EQ(r.collisions, 0) << rel << (r.collisionExamples.empty() ? "" : ": " + r.collisionExamples[0]);
     EXPECT_EQ(r.notesAccurate, r.notes) << rel;
   }
+}
+
+TEST(MotionCheck, AThumbLetsGoWithTheChordTheHandLeaves) {
+  KENBAN_REQUIRE_CORPUS(corpus);
+  expectPlayedWithoutContact(corpus, {"scores/pianoplayer-musicxml/mozart_sonfacile.mxl",
+                                      "performances/asap/Chopin/Etudes_op_10/3/midi_score.mid"});
 }
 
 // A thumb that the hand, flying across the keys, takes off its key lifts where the hand carries
@@ -324,15 +330,7 @@ TEST(MotionCheck, AThumbLetsGoWithTheChordTheHandLeaves) {
 // either piece.
 TEST(MotionCheck, AThumbTheFlyingHandTakesLiftsWhereTheHandCarriesIt) {
   KENBAN_REQUIRE_CORPUS(corpus);
-  const HandModel& hand = defaultHandModel();
-  const Keyboard kb = loadKeyboard("");
-  for (const char* rel : {"scores/piano-midi.de/menuet.mid", "scores/piano-midi.de/claire_de_lune.mid"}) {
-    const Planned x = planFile(corpus / rel, hand);
-    const Motion m = planMotion(x.lp.piece, x.plan.finger, kb, hand);
-    const MotionCheckReport r = checkMotion(x.lp.piece, x.plan.finger, kb, hand, m);
-    EXPECT_EQ(r.collisions, 0) << rel << (r.collisionExamples.empty() ? "" : ": " + r.collisionExamples[0]);
-    EXPECT_EQ(r.notesAccurate, r.notes) << rel;
-  }
+  expectPlayedWithoutContact(corpus, {"scores/piano-midi.de/menuet.mid", "scores/piano-midi.de/claire_de_lune.mid"});
 }
 
 // The child's hand (about 8 years) on the beginner pieces: every key pressed at its onset, frame
