@@ -1340,8 +1340,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             ++out.heldReleasedEarly;
           }
         };
-        // The last check is at the end of the hold, the last moment the key is pressed (the hand
-        // often sets off in its last moments).
+        // A thumb lets go with the first other key of its chord (released with it as written) that
+        // the hand took, where the hand then moves toward the thumb's side (thumbWithChordMps).
         if (f == 0 && chordIndex[i] >= 0) {
           double taken = std::numeric_limits<double>::infinity();
           for (int j : chords[static_cast<std::size_t>(chordIndex[i])].notes) {
@@ -1350,6 +1350,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           const double toThumb = side == Hand::Right ? -1.0 : 1.0;
           if (taken < off && w.x.slope(taken) * toThumb > 1000.0 * cfg.thumbWithChordMps) letGo(taken);
         }
+        // The last check is at the end of the hold, the last moment the key is pressed (the hand
+        // often sets off in its last moments).
         const double holdEnd = off - 0.5 * cfg.keyDownSec;
         // Checked every 10 ms, and as often as every 4 ms where the wrist moves fast (a hold
         // keyframe every holdMoveMm of wrist travel keeps the pad on its key in between).
