@@ -1221,6 +1221,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       double off = std::max(n.offsetSec, on + minPress);
       // The first frame at or after the onset (frames on the grid k / fps).
       const double firstFrame = std::ceil(on * cfg.fps - 1e-9) / cfg.fps;
+      // Every strike holds its key into that frame (a note no frame shows pressed is not seen
+      // played, at any frame rate): no release rule lets go before this.
+      const double shownUntil = firstFrame + 0.5 * cfg.keyDownSec + 0.005;
       const double nextOn = k + 1 < list.size() ? piece.notes[list[k + 1]].onsetSec
                                                 : std::numeric_limits<double>::infinity();
       // The same finger plays again: release in time to come back up over the key.
@@ -1233,9 +1236,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const double dx = (to.x - w.x.value(nextOn)) - (from.x - w.x.value(liftAt));
         const double dy = (to.y - w.y.value(nextOn)) - (from.y - w.y.value(liftAt));
         const double by = std::max(cfg.repeatLiftSec, std::hypot(dx, dy) / cfg.fingerTravelMmPerSec);
-        // (Not before the first frame from the onset shows the key down, at any frame rate: a
-        // note no frame shows pressed is not seen played.)
-        const double shown = std::min(nextOn - cfg.repeatLiftSec, firstFrame + 0.5 * cfg.keyDownSec + 0.005);
+        // (Not before shownUntil, unless the same finger strikes again sooner.)
+        const double shown = std::min(nextOn - cfg.repeatLiftSec, shownUntil);
         off = std::min(off, std::max({on + minPress, nextOn - by, shown}));
       }
       // Legato into a neighbouring finger: where the two fingers, this one still down and the
@@ -1313,7 +1315,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
       }
       // (Held into the first frame after the onset all the same, as every strike is.)
-      const double shownUntil = firstFrame + 0.5 * cfg.keyDownSec + 0.005;
       if (!reachedOn) off = std::max(on + minPress, std::min(off, std::max(on + 2 * minPress, shownUntil)));
       bool letGoEarly = false;  // the hand moved on and took the key from the finger
       bool flown = false;       // ... a thumb, as the hand flew across the keys (thumbLetGoMps)

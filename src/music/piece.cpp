@@ -37,8 +37,8 @@ std::vector<std::vector<Chord>> groupRolls(const Piece& piece, const std::vector
   auto counts = [&](int i) { return fingers.empty() || fingers[static_cast<std::size_t>(i)] != 0; };
   // First the runs of chords rolled one after another; then each run that is no held chord (a key
   // let go within kRollHeldSec of the last onset) or that a hand does not hold as one chord (more
-  // than five keys, too wide, a finger twice) goes back to its chords one by
-  // one, as a whole: a part of it taken as a chord would be fingered for that part alone.
+  // than five keys, too wide, a finger twice) goes back to its chords one by one, as a whole: a
+  // part of it taken as a chord would be fingered for that part alone.
   std::vector<std::vector<Chord>> runs;
   runs.reserve(chords.size());
   double last = 0.0;  // the latest onset in runs.back()

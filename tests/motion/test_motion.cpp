@@ -482,14 +482,14 @@ Fingered planFingered(const Piece& p, const std::vector<int>& fingers, const Mot
 }
 
 // planFingered for notes of one hand given as {pitch, onset, offset, finger}.
-Fingered planNotes(Hand hand, const std::vector<std::array<double, 4>>& notes) {
+Fingered planNotes(Hand hand, const std::vector<std::array<double, 4>>& notes, const MotionConfig& cfg = {}) {
   Piece p;
   std::vector<int> fingers;
   for (const auto& n : notes) {
     p.notes.push_back(note(static_cast<int>(n[0]), hand, n[1], n[2]));
     fingers.push_back(static_cast<int>(n[3]));
   }
-  return planFingered(p, fingers);
+  return planFingered(p, fingers, cfg);
 }
 
 // Every note struck, no two fingers touching, no pad below the top of a key it is not playing.
@@ -1239,18 +1239,12 @@ TEST(Motion, AFingerLettingGoEarlyStillShowsItsKeyDownInAFrame) {
 // moves up. The hand soon carries the thumb beyond holding E5 (it lets go 10 ms after the strike),
 // but not before the first frame after the onset shows the key down.
 TEST(Motion, AKeyTheHandCannotHoldStillShowsDownInAFrame) {
-  Piece p;
-  std::vector<int> fingers;
-  for (const auto& n : std::vector<std::array<double, 4>>{
-           {75, 0.570230, 0.761313, 4}, {68, 0.761313, 2.390697, 1}, {71, 0.761313, 1.146214, 2},
-           {73, 0.761313, 0.887497, 3}, {75, 0.855851, 0.983447, 4}, {76, 0.951395, 1.080640, 1},
-           {78, 1.048172, 1.178472, 2}, {80, 1.146214, 1.729390, 3}}) {
-    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Right, n[1], n[2]));
-    fingers.push_back(static_cast<int>(n[3]));
-  }
   MotionConfig cfg;
   cfg.fps = 60.0;
-  const auto [m, r] = planFingered(p, fingers, cfg);
+  const auto [m, r] = planNotes(Hand::Right, {
+      {75, 0.570230, 0.761313, 4}, {68, 0.761313, 2.390697, 1}, {71, 0.761313, 1.146214, 2},
+      {73, 0.761313, 0.887497, 3}, {75, 0.855851, 0.983447, 4}, {76, 0.951395, 1.080640, 1},
+      {78, 1.048172, 1.178472, 2}, {80, 1.146214, 1.729390, 3}}, cfg);
   EXPECT_EQ(r.notesAccurate, r.notes) << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
 }
 
@@ -1259,20 +1253,14 @@ TEST(Motion, AKeyTheHandCannotHoldStillShowsDownInAFrame) {
 // an onset; between the strike and the next keyframe the pad sagged as the hand moved, and the
 // frame after A5's onset showed the key 78 % down. A hold keyframe at that frame keeps it pressed.
 TEST(Motion, TheFrameAfterAStrikeShowsTheKeyPressedAtAnyFrameRate) {
-  Piece p;
-  std::vector<int> fingers;
-  for (const auto& n : std::vector<std::array<double, 4>>{
-           {74, 0.595944, 1.072134, 2}, {77, 0.595944, 0.834039, 4}, {79, 0.834039, 1.072134, 5},
-           {76, 1.072134, 1.568002, 1}, {79, 1.072134, 1.134118, 3}, {81, 1.134118, 1.196101, 4},
-           {79, 1.196101, 1.258085, 3}, {77, 1.320068, 1.444035, 2}, {79, 1.444035, 1.568002, 3},
-           {69, 1.568002, 2.044193, 1}, {81, 1.568002, 1.746574, 5}}) {
-    p.notes.push_back(note(static_cast<int>(n[0]), Hand::Right, n[1], n[2]));
-    fingers.push_back(static_cast<int>(n[3]));
-  }
   for (const double fps : {60.0, 120.0}) {
     MotionConfig cfg;
     cfg.fps = fps;
-    const auto [m, r] = planFingered(p, fingers, cfg);
+    const auto [m, r] = planNotes(Hand::Right, {
+        {74, 0.595944, 1.072134, 2}, {77, 0.595944, 0.834039, 4}, {79, 0.834039, 1.072134, 5},
+        {76, 1.072134, 1.568002, 1}, {79, 1.072134, 1.134118, 3}, {81, 1.134118, 1.196101, 4},
+        {79, 1.196101, 1.258085, 3}, {77, 1.320068, 1.444035, 2}, {79, 1.444035, 1.568002, 3},
+        {69, 1.568002, 2.044193, 1}, {81, 1.568002, 1.746574, 5}}, cfg);
     EXPECT_EQ(r.notesAccurate, r.notes) << fps << " fps: " << (r.inaccurate.empty() ? "" : r.inaccurate[0]);
   }
 }
