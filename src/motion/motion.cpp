@@ -31,9 +31,10 @@
 //   hand sets off across the keys faster than thumbLetGoMps.
 // - Last, clearFreeFingers moves each finger that is not holding a key down by the least amount
 //   that clears it of other keys and fingers (a thumb under a finger with room above it, as the
-//   check allows, is left there); those corrections are eased in time (C1). Contacts left after
-//   that get one more small move of the free fingers (at most polishMaxDeg a joint), eased over
-//   polishSec.
+//   check allows, is left there; a finger that can make way only by meeting a free neighbour
+//   pushes it, and the neighbour makes way next); those corrections are eased in time (C1).
+//   Contacts left after that get one more small move of the free fingers (at most polishMaxDeg a
+//   joint), eased over polishSec.
 #include "motion/motion.h"
 
 #include <algorithm>
@@ -512,11 +513,12 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
   };
   // The first trouble of finger f in geometry g: -1 none, 5 its pad is low over a key, else the
   // finger it touches.
-  auto trouble = [&](const HandGeometry& g, int f) {
+  // With `spare`, touching that finger is no trouble (see the second try below).
+  auto trouble = [&](const HandGeometry& g, int f, int spare = -1) {
     if (lowOnOther(g, f)) return kFingers;
     const HandBounds b = boundsOf(g);
     for (int o = 0; o < kFingers; ++o) {
-      if (o == f || !closerThan(g.fingers[f], b[f], g.fingers[o], b[o], kGapMm)) continue;
+      if (o == f || o == spare || !closerThan(g.fingers[f], b[f], g.fingers[o], b[o], kGapMm)) continue;
       // A thumb passing under a finger with room between them is no trouble of either.
       if ((f == 0 || o == 0) && thumbOnlyUnder(g.fingers[f == 0 ? f : o], g.fingers[f == 0 ? o : f], kGapMm, kUnderMarginMm)) continue;
       return o;
@@ -604,32 +606,42 @@ void clearFreeFingers(const HandModel& hand, Hand side, const Keyboard& kb, Hand
       };
       // Only finger f moves: the others' geometry stays that of p.
       HandGeometry gq = g;
+      int spare = -1;
       auto troubleAt = [&](const HandPose& q) {
         updateFinger(hand, side, q, f, gq);
-        return trouble(gq, f) >= 0;
+        return trouble(gq, f, spare) >= 0;
       };
       // The least amount along each movement, found by bisection where the full movement clears.
       // A thumb low over a key is looked at along the way too: lifted in full it meets the finger
       // over it, but a little is all it needs to clear the key, below that finger (taken over it
       // instead, by a larger movement, it would leap up high above the keys).
       const int steps = f == 0 && o == kFingers ? kThumbLiftSteps : 1;
-      for (int m = 0; m < count; ++m) {
+      // Turned away in full, a finger may meet its other neighbour: where no movement clears
+      // both, a free neighbour on the far side is pushed (it makes way in the next round). Not for
+      // the index making way for the thumb: that contact is the thumb passing under, which the
+      // moves above are made for (pushing the middle finger there makes more contacts).
+      const int far = o == kFingers || o == 0 ? -1 : f + (o < f ? 1 : -1);
+      const bool push = far >= 1 && far < kFingers && !holding[far];
+      for (int m = 0; m < count * (push ? 2 : 1); ++m) {
+        spare = m >= count ? far : -1;
+        const std::array<double, kJoints>& mv = moves[m % count];
+        if (m >= count && mv[0] == 0.0) continue;
         HandPose q = p;
         double lo = 0.0, hi = 1.0;
         bool clears = false;
         for (int k = 1; k <= steps && !clears; ++k) {
           const double u = static_cast<double>(k) / steps;
-          apply(q, moves[m], u);
+          apply(q, mv, u);
           clears = !troubleAt(q);
           (clears ? hi : lo) = u;
         }
         if (!clears) continue;
         for (int it = 0; it < 10; ++it) {
           const double mid = 0.5 * (lo + hi);
-          apply(q, moves[m], mid);
+          apply(q, mv, mid);
           (troubleAt(q) ? lo : hi) = mid;
         }
-        apply(p, moves[m], hi);
+        apply(p, mv, hi);
         updateFinger(hand, side, p, f, g);
         moved = true;
         break;

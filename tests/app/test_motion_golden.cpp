@@ -183,10 +183,10 @@ TEST(MotionCheck, CorpusScoresAreMeasuredAndBeginnerPiecesPlayedExactly) {
               files.size(), notes, 100.0 * accurate / std::max(1L, notes), worstF1, joints,
               collisions, thumbUnder, accidental, peak);
   // Every note is struck: key-press accuracy 100 %, and no finger presses a key it is not
-  // playing. Guards against losing ground on the rest (the figures of this version: 1 colliding
-  // finger pair x frame out of about 410,000 frames; peak hand speed 6.7 m/s).
+  // playing, and no two fingers touch. Guards against losing ground on the rest (peak hand
+  // speed 6.7 m/s in this version).
   EXPECT_EQ(accurate, notes);
-  EXPECT_LE(collisions, 3);
+  EXPECT_EQ(collisions, 0);
   EXPECT_EQ(accidental, 0);
   EXPECT_LE(peak, 12.0);
 }

@@ -1032,6 +1032,20 @@ TEST(Motion, ContactsTheEasedCorrectionsLeaveAreClearedByALastSmallMove) {
   }
 }
 
+// Prelude (piano-midi.de), 165 s, right hand: the middle finger lets go of Eb5 as the hand leaves
+// for the line below and swings back toward the thumb across the ring finger coming down on Ab4.
+// Turned away from the ring finger in full it meets the index, which is free too: the index is
+// pushed and makes way, rather than the middle finger staying where it touches the ring.
+TEST(Motion, AFreeFingerMakingWayPushesItsFreeNeighbour) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {68, 0.158103, 0.465795, 2}, {69, 0.465795, 0.770364, 3}, {71, 0.770364, 1.390327, 1},
+      {72, 1.073394, 3.573891, 2}, {75, 1.073394, 3.573891, 3}, {69, 1.390327, 1.545157, 1},
+      {68, 1.545157, 1.699988, 4}, {66, 1.699988, 2.017617, 3}, {68, 2.017617, 2.327278, 4},
+      {69, 2.327278, 2.618438, 5}, {66, 2.644907, 2.954568, 3}, {68, 2.954568, 3.264230, 4},
+      {69, 3.264230, 3.573891, 1}});
+  expectPlayedCleanly(r);
+}
+
 // The same bach_850 passage: the thumb going back under the index finger glides low along the
 // keys as its keyframes put it. Lifted as other let-go fingers are, by how free it is, it was
 // raised at its base into the index finger over it.
