@@ -81,7 +81,7 @@ class IncrementalPlanner {
   bool excludeFinger(int column, int slot, int finger);
 
  private:
-  static constexpr std::size_t kMaxStates = 10;  // C(5,2): the most states a column can hold
+  static constexpr std::size_t kMaxStates = kMaxChordStates;  // the most states a column can hold
   struct Column {
     LineChord chord;
     std::vector<ChordState> states;

@@ -124,15 +124,36 @@ std::vector<LineChord> buildLineChords(const Piece& piece, Hand hand, const Keyb
     const double d = out[i + 1].notes.front().uMm - out[i].notes[0].uMm;
     out[i].phraseDir = d > 0 ? 1 : (d < 0 ? -1 : 0);
   }
+  markCarriedNotes(out);
   return out;
+}
+
+void markCarriedNotes(std::vector<LineChord>& chords) {
+  std::vector<LineNote> live;  // notes of the chords so far that may still sound
+  for (LineChord& c : chords) {
+    c.carriedNote = -1;
+    std::erase_if(live, [&](const LineNote& n) { return n.offsetSec < c.onsetSec + kCarriedMinSec; });
+    const LineNote* best = nullptr;
+    for (const LineNote& n : live) {
+      if (!best || n.offsetSec > best->offsetSec || (n.offsetSec == best->offsetSec && n.noteIndex < best->noteIndex)) best = &n;
+    }
+    if (best) {
+      c.carriedNote = best->noteIndex;
+      c.carriedPitch = best->pitch;
+      c.carriedUMm = best->uMm;
+      c.carriedOffsetSec = best->offsetSec;
+    }
+    live.insert(live.end(), c.notes.begin(), c.notes.end());
+  }
 }
 
 // --- chord states ----------------------------------------------------------------------------
 namespace {
 
-// Appends every valid state of `chord` to `out`. Fingers are 1-based in ChordState.
-void appendStates(const LineChord& chord, const HandModel& hand, const SpeedCostConfig& cfg,
-                  bool honourFixed, std::vector<ChordState>& out) {
+// Appends every valid state of `chord` to `out`, leaving its carried note aside. Fingers are
+// 1-based in ChordState.
+void appendBaseStates(const LineChord& chord, const HandModel& hand, const SpeedCostConfig& cfg,
+                      bool honourFixed, std::vector<ChordState>& out) {
   const int n = static_cast<int>(chord.notes.size());
   if (n == 0 || n > 5) return;
   if (n == 1) {
@@ -199,6 +220,39 @@ void appendStates(const LineChord& chord, const HandModel& hand, const SpeedCost
   }
 }
 
+// Whether finger f (holding the chord's carried note) can keep it while state s plays the chord.
+bool carriedFits(const LineChord& chord, const ChordState& s, int f, const HandModel& hand) {
+  for (int j = 0; j < s.size; ++j) {
+    const int g = s.fingers[j];
+    const LineNote& n = chord.notes[static_cast<std::size_t>(j)];
+    if (g == f || n.pitch == chord.carriedPitch) return false;
+    const double span = (g > f ? 1.0 : -1.0) * (n.uMm - chord.carriedUMm);
+    if (f > 1 && g > 1 && span < 0.0) return false;  // two long fingers crossing
+    if (span > hand.spanMaxMm[std::min(f, g) - 1][std::max(f, g) - 1]) return false;
+  }
+  return true;
+}
+
+// appendBaseStates, each state once per finger that could be holding the carried note (first
+// with none).
+void appendStates(const LineChord& chord, const HandModel& hand, const SpeedCostConfig& cfg,
+                  bool honourFixed, std::vector<ChordState>& out) {
+  const std::size_t first = out.size();
+  appendBaseStates(chord, hand, cfg, honourFixed, out);
+  if (chord.carriedNote < 0) return;
+  const std::vector<ChordState> base(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  out.resize(first);
+  for (const ChordState& s : base) {
+    out.push_back(s);
+    for (int f = 1; f <= 5; ++f) {
+      if (!carriedFits(chord, s, f, hand)) continue;
+      ChordState c = s;
+      c.carried = static_cast<std::uint8_t>(f);
+      out.push_back(c);
+    }
+  }
+}
+
 inline double pairBias(int a, double ua, bool blackA, int pa, int b, double ub, bool blackB, int pb,
                        const HandModel& hand, const SpeedCostConfig& cfg) {
   if (pa == pb) return a == b ? cfg.repeatSameFinger : cfg.repeatOtherFinger;
@@ -239,10 +293,26 @@ double transitionCost(const LineChord& a, const ChordState& sa, const LineChord&
   const double full = cfg.biasFullRatio * a.gapBeforeSec;
   const double fade = a.gapBeforeSec > 0.0 && gap > full ? full / gap : 1.0;
   const int na = sa.size, nb = sb.size;
+  // The carried note keeps the finger the path gave it (struck in a, or carried by a) while that
+  // finger can keep it; let go, it is cut short as a held note is (below; for a note of a, the
+  // held-note terms below count it already).
+  double held = 0.0;
+  {
+    int f = 0;
+    bool ofA = false;
+    if (b.carriedNote >= 0) {
+      for (int i = 0; i < na; ++i) {
+        if (a.notes[static_cast<std::size_t>(i)].noteIndex == b.carriedNote) f = sa.fingers[i], ofA = true;
+      }
+      if (!ofA && a.carriedNote == b.carriedNote) f = sa.carried;
+    }
+    const int keeps = f != 0 && carriedFits(b, sb, f, hand) ? f : 0;
+    if (sb.carried != keeps) return std::numeric_limits<double>::infinity();
+    if (f != 0 && keeps == 0 && !ofA) held += cfg.heldFinger * std::min(b.carriedOffsetSec - b.onsetSec, cfg.heldFingerCapSec);
+  }
   // A finger taken to another key while its note still sounds cuts that note short (not faded:
   // the note is as long at any tempo).
-  double held = 0.0;
-  if (cfg.heldFinger > 0.0 || cfg.heldCrossing > 0.0) {
+  if (cfg.heldFinger > 0.0 || cfg.heldCrossing > 0.0 || cfg.heldStretch > 0.0) {
     for (int i = 0; i < na; ++i) {
       const double cut = std::min(a.notes[i].offsetSec - b.onsetSec, cfg.heldFingerCapSec);
       if (cut <= 0.0) continue;
@@ -252,6 +322,11 @@ double transitionCost(const LineChord& a, const ChordState& sa, const LineChord&
         if (fa == fb && a.notes[i].pitch != b.notes[j].pitch) held += cfg.heldFinger * cut;
         // (The thumb passes under the others, and they over it: that is no such crossing.)
         if (fa > 1 && fb > 1 && fa != fb && (fb - fa) * (b.notes[j].uMm - a.notes[i].uMm) < 0.0) held += cfg.heldCrossing;
+        // (Nor can a hand keep a key farther from the new one than the two fingers' widest span.)
+        if (fa != fb) {
+          const double span = (fb > fa ? 1.0 : -1.0) * (b.notes[j].uMm - a.notes[i].uMm);
+          if (span > hand.spanMaxMm[std::min(fa, fb) - 1][std::max(fa, fb) - 1]) held += cfg.heldStretch * cut;
+        }
       }
     }
   }
@@ -302,9 +377,9 @@ std::vector<ChordState> solveLine(std::span<const LineChord> chords, const HandM
   if (m == 0) return result;
 
   // Forward pass over two rolling columns of states and path costs (a column holds at most
-  // C(5,2) = 10 states); only the back pointers are kept per column, and the states of the chosen
-  // path are generated again on the way back. This keeps memory at ~10 bytes per chord.
-  constexpr std::size_t kMaxColumn = 10;
+  // kMaxChordStates); only the back pointers are kept per column, and the states of the chosen
+  // path are generated again on the way back. This keeps memory at ~40 bytes per chord.
+  constexpr std::size_t kMaxColumn = kMaxChordStates;
   std::vector<ChordState> prevStates, curStates;
   prevStates.reserve(kMaxColumn);
   curStates.reserve(kMaxColumn);
@@ -438,6 +513,7 @@ std::vector<LineChord> playableLineChords(const Piece& piece, Hand h, const Keyb
   std::vector<std::string> concernsHere;
   makePlayable(chords, piece, hand, opt.speed, dropped ? *dropped : droppedHere,
                concerns ? *concerns : concernsHere);
+  markCarriedNotes(chords);  // again: a note left out of its chord is carried by none
   return chords;
 }
 

@@ -1,5 +1,8 @@
 // Fingering planner: the seed's graph (one column per chord of a hand, one node per finger
-// assignment), solved exactly by Viterbi / shortest path over the whole piece, per hand.
+// assignment), solved exactly by Viterbi / shortest path over the whole piece, per hand. A node
+// also says which finger still holds the note held on longest from earlier chords (the carried
+// note), so that the path keeps a held note's finger on it over every chord it sounds through,
+// not only the next.
 // Sections: options and results, planning a piece, the column model (for tests and the session).
 #pragma once
 #include <cstdint>
@@ -61,7 +64,21 @@ struct LineChord {
   double gapBeforeSec = 0.0;    // onset time since the chord before (0 for the first)
   bool repeat = false;          // a single note on the same key as the single note before
   int phraseDir = 0;            // a single note opening a phrase: +1 the line rises (u), -1 falls
+  // The carried note: of the notes struck in earlier chords that still sound at least
+  // kCarriedMinSec past this onset, the one that sounds longest (ties: the lowest note index);
+  // -1 none. Its finger is part of each state (ChordState::carried), so that a note held on
+  // over several chords is kept by the path, not only over the next chord (see markCarriedNotes).
+  int carriedNote = -1;         // index into Piece::notes
+  int carriedPitch = 0;
+  double carriedUMm = 0.0;
+  double carriedOffsetSec = 0.0;
 };
+
+// How long past a chord's onset an earlier note must sound on to be its carried note (s).
+inline constexpr double kCarriedMinSec = 0.05;
+
+// Sets each chord's carried note from the chords before it (the notes they keep).
+void markCarriedNotes(std::vector<LineChord>& chords);
 
 // A finger assignment for a chord: fingers[i] for notes[i], strictly increasing.
 struct ChordState {
@@ -69,6 +86,11 @@ struct ChordState {
   std::uint8_t size = 0;
   float handMm = 0.0f;    // where the hand stands in the reference posture
   float nodeCost = 0.0f;
+  // The finger still holding the chord's carried note: the one the path struck it with, while
+  // that finger can keep it beside this chord's (another finger, no crossing of two long
+  // fingers, within the pair's widest span, not the same key struck again); 0 where there is
+  // none or it was let go. Transitions to a state with any other value cost infinity.
+  std::uint8_t carried = 0;
 };
 
 // Builds the chords of one hand in line coordinates, marking phrase openings (phraseGapSec) and
@@ -79,7 +101,12 @@ std::vector<LineChord> buildLineChords(const Piece& piece, Hand hand, const Keyb
                                        double keyWindowSec = 8.0, double phraseGapSec = 0.4,
                                        int rollSemitones = -1);
 
-// All valid states of a chord (order, hard span limits, fixed fingers), with their node costs.
+// The most states a chord has: C(5,2) = 10 finger sets of two notes, each with none or one of
+// the three other fingers holding a carried note.
+inline constexpr std::size_t kMaxChordStates = 40;
+
+// All valid states of a chord (order, hard span limits, fixed fingers), with their node costs;
+// with a carried note, each once per finger that could be holding it (and once with none).
 // Chords that no state can play are reduced first by the caller (see planFingering).
 std::vector<ChordState> chordStates(const LineChord& chord, const HandModel& hand,
                                     const SpeedCostConfig& cfg, bool honourFixed = true);

@@ -128,7 +128,8 @@ Result<SpeedCostConfig> parseOnto(std::string_view text, const std::string& name
   if (const toml::table* t = section("bias")) {
     r.onlyKeys(*t, "bias", {"up", "down", "repeat_same_finger", "repeat_other_finger",
                             "same_finger_new_key", "same_finger_in_chords", "full_until_ratio", "phrase_gap_s",
-                            "phrase_start", "held_finger", "held_finger_cap_s", "held_crossing"});
+                            "phrase_start", "held_finger", "held_finger_cap_s", "held_crossing",
+                            "held_stretch"});
     r.matrix(*t, "up", "bias", c.up);
     r.matrix(*t, "down", "bias", c.down);
     r.number(*t, "repeat_same_finger", "bias", c.repeatSameFinger, 0.0, 1e6);
@@ -138,6 +139,7 @@ Result<SpeedCostConfig> parseOnto(std::string_view text, const std::string& name
     r.number(*t, "held_finger", "bias", c.heldFinger, 0.0, 1e6);
     r.number(*t, "held_finger_cap_s", "bias", c.heldFingerCapSec, 0.0, 1e6);
     r.number(*t, "held_crossing", "bias", c.heldCrossing, 0.0, 1e6);
+    r.number(*t, "held_stretch", "bias", c.heldStretch, 0.0, 1e6);
     r.number(*t, "full_until_ratio", "bias", c.biasFullRatio, 1.0, 1e6);
     r.number(*t, "phrase_gap_s", "bias", c.phraseGapSec, 0.01, 1e6);
     r.number(*t, "phrase_start", "bias", c.phraseStart, 0.0, 1e6);

@@ -89,12 +89,17 @@ struct SpeedCostConfig {
   double sameFingerInChords = 1.0;  // chord to chord: a finger kept on a different key
   // Per second (up to heldFingerCapSec) by which a note is cut short because its finger goes to
   // another key of the next chord while the note still sounds (a teacher keeps a held note's
-  // finger on it).
+  // finger on it); also for a note held on over several chords (planner.h: the carried note)
+  // whose finger cannot keep it beside a later chord.
   double heldFinger = 0.0;
   double heldFingerCapSec = 1.0;
   // Per finger (2..5) that goes to a key on the far side of a finger (2..5) still holding its
   // note: one long finger crossing over or under another that is down.
   double heldCrossing = 0.0;
+  // Per second (up to heldFingerCapSec) by which a note is cut short because another finger goes
+  // to a key of the next chord farther from it than the two fingers' widest span (spanMaxMm):
+  // the hand cannot keep both down.
+  double heldStretch = 0.0;
 };
 
 // The defaults used when no file is given; identical to config/costs/speed.toml (tested).

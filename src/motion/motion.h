@@ -157,8 +157,8 @@ struct MotionConfig {
   double clearFadeDegPerSec = 1200.0;
   // Contacts the eased corrections leave are cleared by a last small move of the free fingers
   // (no joint more than polishMaxDeg), eased in and out over polishSec either side.
-  double polishSec = 0.017;
-  double polishMaxDeg = 4.0;
+  double polishSec = 0.03;
+  double polishMaxDeg = 30.0;
   DepthModel depth;
 };
 

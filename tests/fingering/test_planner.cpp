@@ -175,12 +175,13 @@ void checkAgainstBruteForce(bool withFixed, bool withChords, bool stepwise = fal
     cfg.phraseStart = 0.8;
     cfg.biasFullRatio = 1.1;
   }
-  int compared = 0, tonics = 0, phrases = 0;
+  int compared = 0, tonics = 0, phrases = 0, carried = 0;
   for (int iter = 0; iter < 300; ++iter) {
     const Hand h = iter % 2 ? Hand::Left : Hand::Right;
     RandomCase rc = stepwise ? randomCase(rng, kb, h, withFixed, withChords, 60, 64)
                              : randomCase(rng, kb, h, withFixed, withChords);
     for (const LineChord& c : rc.chords) {
+      carried += c.carriedNote >= 0;
       phrases += c.phraseDir != 0;
       for (const LineNote& n : c.notes) tonics += n.tonic;
     }
@@ -203,6 +204,7 @@ void checkAgainstBruteForce(bool withFixed, bool withChords, bool stepwise = fal
     ++compared;
   }
   EXPECT_GT(compared, 100);
+  EXPECT_GT(carried, 100) << "chords with a carried note (a note held over the chord before)";
   if (stepwise) {
     EXPECT_GT(tonics, 50);
     EXPECT_GT(phrases, 100);
@@ -551,12 +553,55 @@ TEST(Planner, AFingerLeavingASoundingNoteCostsPerSecondCutShort) {
     SCOPED_TRACE(off);
     const std::vector<LineChord> held = chordsFor(off), released = chordsFor(0.5);
     ASSERT_EQ(held.size(), 2u);
+    // C4 still sounding is E4's carried note: the index keeps it while the middle finger plays
+    // E4 (a state saying otherwise is no path), and cannot while it plays E4 itself.
+    ASSERT_EQ(held[1].carriedNote, off > 0.5 ? 0 : -1);
+    ChordState s3held = s3;
+    s3held.carried = held[1].carriedNote >= 0 ? 2 : 0;
     const double cut = std::min(off - 0.5, 1.0);
     EXPECT_NEAR(transitionCost(held[0], s1, held[1], s2, hand, cfg) -
                     transitionCost(released[0], s1, released[1], s2, hand, cfg),
                 2.0 * cut, 1e-9);
-    EXPECT_NEAR(transitionCost(held[0], s1, held[1], s3, hand, cfg),
+    EXPECT_NEAR(transitionCost(held[0], s1, held[1], s3held, hand, cfg),
                 transitionCost(released[0], s1, released[1], s3, hand, cfg), 1e-12);
+    if (held[1].carriedNote >= 0) {
+      EXPECT_EQ(transitionCost(held[0], s1, held[1], s3, hand, cfg), std::numeric_limits<double>::infinity());
+      ChordState s2held = s2;
+      s2held.carried = 2;
+      EXPECT_EQ(transitionCost(held[0], s1, held[1], s2held, hand, cfg), std::numeric_limits<double>::infinity());
+    }
+  }
+}
+
+// Chopin, Etude op. 10 no. 3, bar 4 (the ASAP score at 6.0 s), right hand: G#3-E4-G#4 struck
+// together, the melody's G#4 held over the inner voice's B3, G#3, B3, G#3. The melody keeps its
+// finger over every chord while it sounds (the held-note terms see one chord ahead; the carried
+// note the rest): no later chord takes that finger, crosses two long fingers over it, or
+// stands beyond the pair's widest span from it. (A path seeing only the next chord played the
+// melody with 4 and the second G#3 with 2, an octave from it: the melody was let go.)
+TEST(Planner, AMelodyNoteHeldOverTheInnerVoiceKeepsItsFinger) {
+  const HandModel& hand = defaultHandModel();
+  const Keyboard kb;
+  Piece p;
+  test::addNote(p, 56, 0.500005, 0.925005);
+  test::addNote(p, 64, 0.500005, 2.210720);
+  test::addNote(p, 68, 0.500005, 2.639292);
+  test::addNote(p, 59, 0.928576, 1.353577);
+  test::addNote(p, 56, 1.357148, 1.782148);
+  test::addNote(p, 59, 1.785720, 2.210720);
+  test::addNote(p, 56, 2.214291, 2.639292);
+  const PlanResult r = planFingering(p, kb, hand);
+  const int melody = r.finger[2];
+  ASSERT_GE(melody, 1);
+  const double uMelody = kb.lateralMm(68);
+  for (std::size_t i = 3; i < p.notes.size(); ++i) {
+    SCOPED_TRACE(i);
+    const int f = r.finger[i];
+    ASSERT_GE(f, 1);
+    EXPECT_NE(f, melody);
+    const double span = (f > melody ? 1.0 : -1.0) * (kb.lateralMm(p.notes[i].pitch) - uMelody);
+    if (f > 1 && melody > 1) EXPECT_GE(span, 0.0) << "two long fingers crossing";
+    EXPECT_LE(span, hand.spanMaxMm[std::min(f, melody) - 1][std::max(f, melody) - 1]);
   }
 }
 
