@@ -1077,28 +1077,39 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           }
         }
         if (all.size() == own || common.first <= common.second) continue;
-        const auto [targets, zProbe, x0, offMin] = probeOf(all, own);
+        Probe pr;
         HandPose p = poseAt(w, on, hand);
         double drop = 0.0;
         auto reaches = [&](double x) {
-          p.rootMm = glm::dvec3(x, w.y.value(on), zProbe - drop);
+          p.rootMm = glm::dvec3(x, w.y.value(on), pr.zProbe - drop);
           for (std::size_t k = 0; k < all.size(); ++k) {
-            if (!reachesStrike(hand, side, p, fing[all[k]] - 1, targets[k])) return false;
+            if (!reachesStrike(hand, side, p, fing[all[k]] - 1, pr.targets[k])) return false;
           }
           return true;
         };
         double xf = 0.0;
         bool found = false;
         // Level first, then turned a little about the vertical, then lower (a stretch flattens
-        // the hand).
+        // the hand). Where the hand reaches the new notes with no such pose while holding every
+        // key, it lets go of the key released first, and looks again for the rest (a melody note
+        // held on over the inner voices is kept where the inner voice's held key cannot be).
         constexpr double kHeldYaws[] = {0.0, 8.0, -8.0};
-        for (int attempt = 0; attempt < 9 && !found; ++attempt) {
-          drop = 10.0 * (attempt / 3);
-          p.yawDeg = kHeldYaws[attempt % 3];
-          if (const auto x = firstReaching(x0, reaches)) xf = *x, found = true;
+        while (true) {
+          pr = probeOf(all, own);
+          for (int attempt = 0; attempt < 9 && !found; ++attempt) {
+            drop = 10.0 * (attempt / 3);
+            p.yawDeg = kHeldYaws[attempt % 3];
+            if (const auto x = firstReaching(pr.x0, reaches)) xf = *x, found = true;
+          }
+          if (found || all.size() <= own + 1) break;
+          const auto first = std::min_element(all.begin() + static_cast<std::ptrdiff_t>(own), all.end(), [&](int i, int j) {
+            return piece.notes[i].offsetSec < piece.notes[j].offsetSec;
+          });
+          all.erase(first);
         }
         if (!found) continue;
         const auto [lo, hi] = reachingRange(xf, cfg.reachInsideMm, reaches);
+        const double offMin = pr.offMin;
         xs.push_back({on, std::max(on, offMin), lo, hi, all.front()});
         if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, offMin), p.yawDeg, p.yawDeg, all.front()});
       }

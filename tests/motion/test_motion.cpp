@@ -1032,6 +1032,21 @@ TEST(Motion, ContactsTheEasedCorrectionsLeaveAreClearedByALastSmallMove) {
   }
 }
 
+// Chopin, Etude op. 10 no. 3 (the ASAP score at 29.8 s), right hand: A3-Eb4-F#4 with 1-3-5, Eb4
+// and F#4 held on over the inner voice's B3 (2), A3 (1), B3, A3. With the thumb on A3 the hand
+// cannot hold both: it keeps Eb4, the longer, where it reaches it with the new note, instead of
+// keeping neither (the hand used to go where the new note alone put it, and both keys came up).
+TEST(Motion, AHandThatCannotKeepEveryHeldKeyKeepsThoseItCan) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {57, 0.833240, 1.258240, 1}, {63, 0.833240, 3.401099, 3}, {66, 0.833240, 2.972527, 5},
+      {59, 1.261811, 1.686812, 2}, {57, 1.690383, 2.115383, 1}, {59, 2.118955, 2.543955, 2},
+      {57, 2.547527, 2.972527, 1}});
+  expectPlayedCleanly(r);
+  int frames = 0;
+  for (double t : m.frameTimes) frames += t >= 1.70 && t < 2.97;
+  EXPECT_GE(framesPressed(m, Hand::Right, 3, 63, 0.5, 1.70, 2.97), 0.95 * frames);
+}
+
 // Prelude (piano-midi.de), 165 s, right hand: the middle finger lets go of Eb5 as the hand leaves
 // for the line below and swings back toward the thumb across the ring finger coming down on Ab4.
 // Turned away from the ring finger in full it meets the index, which is free too: the index is
