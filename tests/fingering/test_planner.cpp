@@ -600,7 +600,9 @@ TEST(Planner, AMelodyNoteHeldOverTheInnerVoiceKeepsItsFinger) {
     ASSERT_GE(f, 1);
     EXPECT_NE(f, melody);
     const double span = (f > melody ? 1.0 : -1.0) * (kb.lateralMm(p.notes[i].pitch) - uMelody);
-    if (f > 1 && melody > 1) EXPECT_GE(span, 0.0) << "two long fingers crossing";
+    if (f > 1 && melody > 1) {
+      EXPECT_GE(span, 0.0) << "two long fingers crossing";
+    }
     EXPECT_LE(span, hand.spanMaxMm[std::min(f, melody) - 1][std::max(f, melody) - 1]);
   }
 }
