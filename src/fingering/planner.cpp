@@ -306,6 +306,7 @@ double transitionCost(const LineChord& a, const ChordState& sa, const LineChord&
       }
       if (!ofA && a.carriedNote == b.carriedNote) f = sa.carried;
     }
+    if (sb.carried != 0 && sb.carried != f) return std::numeric_limits<double>::infinity();  // (cheap first)
     const int keeps = f != 0 && carriedFits(b, sb, f, hand) ? f : 0;
     if (sb.carried != keeps) return std::numeric_limits<double>::infinity();
     if (f != 0 && keeps == 0 && !ofA) held += cfg.heldFinger * std::min(b.carriedOffsetSec - b.onsetSec, cfg.heldFingerCapSec);
