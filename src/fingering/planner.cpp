@@ -220,15 +220,21 @@ void appendBaseStates(const LineChord& chord, const HandModel& hand, const Speed
   }
 }
 
+// The distance from finger f's key (at u) to finger g's (at v), positive where g lies on its own
+// side of f (toward the little finger for g > f), and whether it is beyond the pair's widest span.
+double fingerSpan(int f, double u, int g, double v) { return (g > f ? 1.0 : -1.0) * (v - u); }
+bool beyondWidestSpan(int f, double u, int g, double v, const HandModel& hand) {
+  return fingerSpan(f, u, g, v) > hand.spanMaxMm[std::min(f, g) - 1][std::max(f, g) - 1];
+}
+
 // Whether finger f (holding the chord's carried note) can keep it while state s plays the chord.
 bool carriedFits(const LineChord& chord, const ChordState& s, int f, const HandModel& hand) {
   for (int j = 0; j < s.size; ++j) {
     const int g = s.fingers[j];
     const LineNote& n = chord.notes[static_cast<std::size_t>(j)];
     if (g == f || n.pitch == chord.carriedPitch) return false;
-    const double span = (g > f ? 1.0 : -1.0) * (n.uMm - chord.carriedUMm);
-    if (f > 1 && g > 1 && span < 0.0) return false;  // two long fingers crossing
-    if (span > hand.spanMaxMm[std::min(f, g) - 1][std::max(f, g) - 1]) return false;
+    if (f > 1 && g > 1 && fingerSpan(f, chord.carriedUMm, g, n.uMm) < 0.0) return false;  // two long fingers crossing
+    if (beyondWidestSpan(f, chord.carriedUMm, g, n.uMm, hand)) return false;
   }
   return true;
 }
@@ -324,10 +330,7 @@ double transitionCost(const LineChord& a, const ChordState& sa, const LineChord&
         // (The thumb passes under the others, and they over it: that is no such crossing.)
         if (fa > 1 && fb > 1 && fa != fb && (fb - fa) * (b.notes[j].uMm - a.notes[i].uMm) < 0.0) held += cfg.heldCrossing;
         // (Nor can a hand keep a key farther from the new one than the two fingers' widest span.)
-        if (fa != fb) {
-          const double span = (fb > fa ? 1.0 : -1.0) * (b.notes[j].uMm - a.notes[i].uMm);
-          if (span > hand.spanMaxMm[std::min(fa, fb) - 1][std::max(fa, fb) - 1]) held += cfg.heldStretch * cut;
-        }
+        if (fa != fb && beyondWidestSpan(fa, a.notes[i].uMm, fb, b.notes[j].uMm, hand)) held += cfg.heldStretch * cut;
       }
     }
   }

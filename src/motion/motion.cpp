@@ -1109,9 +1109,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         }
         if (!found) continue;
         const auto [lo, hi] = reachingRange(xf, cfg.reachInsideMm, reaches);
-        const double offMin = pr.offMin;
-        xs.push_back({on, std::max(on, offMin), lo, hi, all.front()});
-        if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, offMin), p.yawDeg, p.yawDeg, all.front()});
+        xs.push_back({on, std::max(on, pr.offMin), lo, hi, all.front()});
+        if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, pr.offMin), p.yawDeg, p.yawDeg, all.front()});
       }
     }
     w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec), settle);
