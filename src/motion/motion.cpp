@@ -759,6 +759,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   std::sort(w.thumbSpans.begin(), w.thumbSpans.end());
   for (const auto& [a, b] : w.thumbSpans) w.longestSpan = std::max(w.longestSpan, b - a);
 
+  // Where keepHeld (below) reached held keys and new notes together: the wrist no higher than
+  // it was found there, until the first of them ends (hi; one per keepHeld range, in time order).
+  std::vector<IntervalConstraint> heldLow;
   // Front-back, strike points, then lateral, then height.
   DepthModel depth = cfg.depth;
   depth.longerHoldSec = cfg.keepLonger ? cfg.keepLongerMinSec : -1.0;
@@ -823,6 +826,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // earlier key of it held as it strikes the next (see keepHeld below).
     std::vector<int> splitRoll(piece.notes.size(), -1);
     std::vector<IntervalConstraint> xs, yawAt, forwardAt;
+    heldLow.clear();
     // The pressed pad targets of notes ns (the first `struck` pressed pressFraction deep, the
     // rest held keys, a little deeper than holdPressFraction), the wrist height that probes
     // them, the mean wrist x of their reference postures, and their earliest release.
@@ -1090,15 +1094,22 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         double xf = 0.0;
         bool found = false;
         // Level first, then turned a little about the vertical, then lower (a stretch flattens
-        // the hand). Where the hand reaches the new notes with no such pose while holding every
-        // key, it lets go of the key released first, and looks again for the rest (a melody note
-        // held on over the inner voices is kept where the inner voice's held key cannot be).
+        // the hand); then turned further, as a wide chord is (16 degrees, lowered up to 30 mm).
+        // Where the hand reaches the new notes with no such pose while holding every key, it
+        // lets go of the key released first, and looks again for the rest (a melody note held on
+        // over the inner voices is kept where the inner voice's held key cannot be).
         constexpr double kHeldYaws[] = {0.0, 8.0, -8.0};
+        constexpr double kHeldWideYawDeg = 16.0;
         while (true) {
           pr = probeOf(all, own);
           for (int attempt = 0; attempt < 9 && !found; ++attempt) {
             drop = 10.0 * (attempt / 3);
             p.yawDeg = kHeldYaws[attempt % 3];
+            if (const auto x = firstReaching(pr.x0, reaches)) xf = *x, found = true;
+          }
+          for (int attempt = 0; attempt < 8 && !found; ++attempt) {
+            drop = 10.0 * (attempt / 2);
+            p.yawDeg = attempt % 2 ? -kHeldWideYawDeg : kHeldWideYawDeg;
             if (const auto x = firstReaching(pr.x0, reaches)) xf = *x, found = true;
           }
           if (found || all.size() <= own + 1) break;
@@ -1111,6 +1122,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         const auto [lo, hi] = reachingRange(xf, cfg.reachInsideMm, reaches);
         xs.push_back({on, std::max(on, pr.offMin), lo, hi, all.front()});
         if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, pr.offMin), p.yawDeg, p.yawDeg, all.front()});
+        heldLow.push_back({on, std::max(on, pr.offMin), -std::numeric_limits<double>::infinity(), pr.zProbe - drop, all.front()});
       }
     }
     w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec), settle);
@@ -1121,7 +1133,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
         if (!turned[ci]) yawAt.push_back({rolls[ci].onsetSec, rolls[ci].onsetSec, -cfg.yawFreeDeg, cfg.yawFreeDeg, -1});
       }
-      w.yaw = ContainedSpline(earlyRelease(std::move(yawAt), cfg));
+      w.yaw = ContainedSpline(earlyRelease(std::move(yawAt), cfg), SettleOptions{cfg.settleSec, cfg.yawSettleDegPerSec});
     }
   }
 
@@ -1180,6 +1192,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       lowOf[i] = low;
 
     }
+    std::size_t heldFrom = 0;
     // A chord's notes share one range: the lowest of their highs, the highest of their lows. It
     // holds until the next chord: the height a stretched chord needs (a low, flat hand) is not
     // kept over the notes played while it is held; the held keys stay down while they reach.
@@ -1201,7 +1214,16 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (fing[i] != 0) shortest = std::min(shortest, piece.notes[i].offsetSec);
       }
       shortest = std::min(shortest, nextOn);
-      zs.push_back({c.onsetSec, std::max(c.onsetSec, shortest), std::min(low, high) - cfg.heightGiveMm, high, first});
+      // Held keys reached with the new notes (keepHeld): no higher than found there, where the
+      // following pads still clear the keys (their holds start in time order, as the chords).
+      while (heldFrom < heldLow.size() && heldLow[heldFrom].t1 < c.onsetSec - 1e-9) ++heldFrom;
+      double cap = high;
+      for (std::size_t h = heldFrom; h < heldLow.size() && heldLow[h].t0 <= c.onsetSec + 1e-9; ++h) {
+        if (c.onsetSec <= heldLow[h].t1 + 1e-9) cap = std::min(cap, heldLow[h].hi);
+      }
+      const double lo = std::min(low, high) - cfg.heightGiveMm;
+      if (cap >= lo) high = cap;
+      zs.push_back({c.onsetSec, std::max(c.onsetSec, shortest), lo, high, first});
     }
     if (zs.empty()) zs.push_back({0.0, 0.0, 0.0, 0.0, -1});
     w.z = ContainedSpline(earlyRelease(std::move(zs), cfg));

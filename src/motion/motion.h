@@ -140,6 +140,12 @@ struct MotionConfig {
   // Where a wide chord turns the hand about the vertical, the other notes keep it within this
   // of facing the keyboard square.
   double yawFreeDeg = 2.0;
+  // The turn settles as the wrist does (settleSec): the hand keeps its turn while its ranges let
+  // it and turns shortly before the notes that ask for another (at most this fast, degrees per
+  // second), with the wrist's move there, rather than across the whole time between: turning
+  // early, while the wrist still stands where the held keys were struck, takes them from their
+  // fingers.
+  double yawSettleDegPerSec = 200.0;
   // Share of a striking finger's sideways turn that its following neighbours take (fingers 2-5).
   double spreadCoupling = 0.45;
   // Following fingers turn their spread away from a neighbour closer than collisionMarginMm

@@ -1047,6 +1047,38 @@ TEST(Motion, AHandThatCannotKeepEveryHeldKeyKeepsThoseItCan) {
   EXPECT_GE(framesPressed(m, Hand::Right, 3, 63, 0.5, 1.70, 2.97), 0.95 * frames);
 }
 
+// Chopin, Etude op. 10 no. 3 (the ASAP score, 5.5 to 8.1 s, shifted by 5.0 s), right hand: B3-F#4
+// with 1-4, then G#3-E4-G#4 with 1-3-5, the melody's G#4 held over the inner voice B3 (2), G#3
+// (1), B3, G#3. The hand turns for the chord and back for the inner voice; it turns with the
+// wrist's moves there, shortly before the notes, not across the whole time between: turning
+// early, while the wrist still stood where the held keys were struck, took them from their
+// fingers (G#4 was down 34 of 256 frames, E4 22 of 205).
+TEST(Motion, TheHandTurnsWithTheWristsMoveNotAcrossAHeldChord) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {59, 0.571433, 0.996433, 1}, {66, 0.571433, 0.996433, 4}, {56, 1.000005, 1.425005, 1},
+      {64, 1.000005, 2.710720, 3}, {68, 1.000005, 3.139292, 5}, {59, 1.428576, 1.853577, 2},
+      {56, 1.857148, 2.282148, 1}, {59, 2.285720, 2.710720, 2}, {56, 2.714292, 3.139292, 1}});
+  expectPlayedCleanly(r);
+  int frames = 0;
+  for (double t : m.frameTimes) frames += t >= 1.0 && t < 3.139;
+  EXPECT_GE(framesPressed(m, Hand::Right, 5, 68, 0.5, 1.0, 3.139), 0.33 * frames);
+}
+
+// menuet.mid (piano-midi.de), 85.8 to 88.2 s (shifted by 85.3 s), left hand: Bb3-D4 held with 4
+// and 2 while the thumb plays G4, A4, A4 above. Level, or turned 8 degrees, the hand does not
+// reach A4 with the thumb and hold Bb3 with the ring finger; turned 16 degrees and lowered, it
+// does (Bb3 was down 42 of 274 frames), and the wrist stays as low as it was found there.
+TEST(Motion, AHandTurnsFurtherToKeepAHeldKeyItReachesNoOtherWay) {
+  const auto [m, r] = planNotes(Hand::Left, {
+      {58, 0.533606, 2.819208, 4}, {62, 0.533606, 2.819208, 2}, {67, 0.533606, 0.914365, 1},
+      {69, 0.914365, 1.279640, 1}, {69, 1.279640, 1.655815, 1}, {64, 1.655815, 2.043613, 2},
+      {64, 2.043613, 2.819208, 2}, {34, 2.819208, 5.261408, 5}, {41, 2.819208, 5.261408, 2}});
+  expectPlayedCleanly(r);
+  int frames = 0;
+  for (double t : m.frameTimes) frames += t >= 0.534 && t < 2.819;
+  EXPECT_GE(framesPressed(m, Hand::Left, 4, 58, 0.5, 0.534, 2.819), 0.28 * frames);
+}
+
 // Prelude (piano-midi.de), 165 s, right hand: the middle finger lets go of Eb5 as the hand leaves
 // for the line below and swings back toward the thumb across the ring finger coming down on Ab4.
 // Turned away from the ring finger in full it meets the index, which is free too: the index is
