@@ -994,43 +994,23 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       }
       xs.push_back({on, std::max(on, offMin), lo, hi, cn.front()});
     }
-    // Chords played with the hand further in: the depth path passes there, and the strike
-    // points and lateral ranges of the other notes follow the new path.
-    if (!forwardAt.empty()) {
-      std::vector<char> moved(piece.notes.size(), 0);
-      for (const IntervalConstraint& c : forwardAt) moved[c.note] = 1;
-      std::vector<IntervalConstraint> ys = forwardAt;
-      for (const IntervalConstraint& c : depthRanges) {
-        if (c.note < 0 || !moved[c.note]) ys.push_back(c);
-      }
-      w.y = ContainedSpline(earlyRelease(std::move(ys), cfg), settle);
-      const std::vector<StrikePoint> sp2 = strikePoints(piece, fing, side, kb, w.y, padForward, fingerGap);
-      for (int i : notes) {
-        if (chordOf[i] < 0 || !replaced[chordOf[i]]) sp[i] = sp2[i];
-        strikeX[i] = sp[i].xMm;
-      }
-      lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
-    }
-    const double shift = refPad[2].x;
-    for (IntervalConstraint c : lc) {
-      if (c.note >= 0 && chordOf[c.note] >= 0 && replaced[chordOf[c.note]]) continue;
-      c.lo -= shift;
-      c.hi -= shift;
-      xs.push_back(c);
-    }
     // Notes struck while others of the hand are held (other fingers, other keys, at least
     // keepHeldMinSec longer), where the ranges so far have no common part: where the inverse
     // kinematics reaches the new notes and the held keys together (level, turned 8 degrees
-    // either way, then 10 and 20 mm lower), the wrist keeps within that range until the first
-    // of them ends, turned as found. The per-finger reach model alone would let the held keys
+    // either way, then 10 and 20 mm lower, then turned 16 degrees), the wrist keeps within that
+    // range until the first of them ends, turned as found, and no higher than found. The per-finger reach model alone would let the held keys
     // go. The held keys are reached at their strike points, a little deeper than they may be
     // held (holdPressFraction).
-    if (cfg.keepHeld) {
+    // Where the hand reaches them together only further in over the keys (as a wide chord may,
+    // above), a first pass over the ranges before the depth path is made again (probe) puts the
+    // path further in there, and the new notes' strike points deeper on their keys.
+    std::vector<double> forwardY(piece.notes.size(), std::numeric_limits<double>::quiet_NaN());
+    auto keepHeldPass = [&](bool probe, const std::vector<IntervalConstraint>& ranges) {
       // Each chord's lateral range so far (the intersection of its constraints): where a held
       // note's range and the new chord's have a common part, the path keeps both already.
       constexpr double kInf = std::numeric_limits<double>::infinity();
       std::vector<std::pair<double, double>> noteRange(piece.notes.size(), {-kInf, kInf});
-      for (const IntervalConstraint& c : xs) {
+      for (const IntervalConstraint& c : ranges) {
         if (c.note < 0) continue;
         auto& r = noteRange[static_cast<std::size_t>(c.note)];
         r = {std::max(r.first, c.lo), std::min(r.second, c.hi)};
@@ -1081,11 +1061,12 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           }
         }
         if (all.size() == own || common.first <= common.second) continue;
+        if (probe && replaced[ci]) continue;
         Probe pr;
         HandPose p = poseAt(w, on, hand);
-        double drop = 0.0;
+        double drop = 0.0, forward = 0.0;
         auto reaches = [&](double x) {
-          p.rootMm = glm::dvec3(x, w.y.value(on), pr.zProbe - drop);
+          p.rootMm = glm::dvec3(x, w.y.value(on) + forward, pr.zProbe - drop);
           for (std::size_t k = 0; k < all.size(); ++k) {
             if (!reachesStrike(hand, side, p, fing[all[k]] - 1, pr.targets[k])) return false;
           }
@@ -1112,6 +1093,27 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             p.yawDeg = attempt % 2 ? -kHeldWideYawDeg : kHeldWideYawDeg;
             if (const auto x = firstReaching(pr.x0, reaches)) xf = *x, found = true;
           }
+          // (Probing: further in over the keys too, the new notes deeper on their keys and the
+          // thumb at its key's front, as for a wide chord; held keys where they were struck.)
+          // Not for a hold shorter than kForwardMinSec: the hand would come in and go back out
+          // within a blink, its fingers swinging through each other.
+          constexpr double kForwardMinSec = 0.15;
+          constexpr double kForwardYaws[] = {0.0, 8.0, -8.0, kHeldWideYawDeg, -kHeldWideYawDeg};
+          if (probe && pr.offMin - on >= kForwardMinSec) {
+            const std::vector<glm::dvec3> ideal = pr.targets;
+            for (int attempt = 0; attempt < 40 && !found; ++attempt) {  // 20 and 40 mm in
+              forward = 20.0 * (1 + attempt / 20);
+              drop = 10.0 * (attempt / 5 % 4);
+              p.yawDeg = kForwardYaws[attempt % 5];
+              for (std::size_t k = 0; k < own; ++k) {
+                const KeyGeometry& key = kb.key(piece.notes[all[k]].pitch);
+                pr.targets[k].y = fing[all[k]] == 1 ? std::min(ideal[k].y, key.depthFrontMm + (key.black ? 4.0 : 8.0))
+                                                    : std::min(ideal[k].y + forward, key.depthBackMm - 3.0);
+              }
+              if (firstReaching(pr.x0, reaches)) found = true;
+            }
+            if (!found) forward = 0.0, pr.targets = ideal;
+          }
           if (found || all.size() <= own + 1) break;
           const auto first = std::min_element(all.begin() + static_cast<std::ptrdiff_t>(own), all.end(), [&](int i, int j) {
             return piece.notes[i].offsetSec < piece.notes[j].offsetSec;
@@ -1119,12 +1121,57 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
           all.erase(first);
         }
         if (!found) continue;
+        if (probe) {
+          if (forward == 0.0) continue;
+          const double y = w.y.value(on) + forward;
+          for (std::size_t k = 0; k < own; ++k) {
+            forwardAt.push_back({on, std::max(on, pr.offMin), y - 0.5, y + 0.5, all[k]});
+            forwardY[all[k]] = pr.targets[k].y;
+          }
+          continue;
+        }
         const auto [lo, hi] = reachingRange(xf, cfg.reachInsideMm, reaches);
         xs.push_back({on, std::max(on, pr.offMin), lo, hi, all.front()});
         if (p.yawDeg != 0.0) yawAt.push_back({on, std::max(on, pr.offMin), p.yawDeg, p.yawDeg, all.front()});
         heldLow.push_back({on, std::max(on, pr.offMin), -std::numeric_limits<double>::infinity(), pr.zProbe - drop, all.front()});
       }
+    };
+    if (cfg.keepHeld) {
+      std::vector<IntervalConstraint> ranges = xs;
+      for (IntervalConstraint c : lc) {
+        if (c.note >= 0 && chordOf[c.note] >= 0 && replaced[chordOf[c.note]]) continue;
+        c.lo -= refPad[2].x;
+        c.hi -= refPad[2].x;
+        ranges.push_back(c);
+      }
+      keepHeldPass(true, ranges);
     }
+    // Chords played with the hand further in: the depth path passes there, and the strike
+    // points and lateral ranges of the other notes follow the new path.
+    if (!forwardAt.empty()) {
+      std::vector<char> moved(piece.notes.size(), 0);
+      for (const IntervalConstraint& c : forwardAt) moved[c.note] = 1;
+      std::vector<IntervalConstraint> ys = forwardAt;
+      for (const IntervalConstraint& c : depthRanges) {
+        if (c.note < 0 || !moved[c.note]) ys.push_back(c);
+      }
+      w.y = ContainedSpline(earlyRelease(std::move(ys), cfg), settle);
+      const std::vector<StrikePoint> sp2 = strikePoints(piece, fing, side, kb, w.y, padForward, fingerGap);
+      for (int i : notes) {
+        if (chordOf[i] < 0 || !replaced[chordOf[i]]) sp[i] = sp2[i];
+        if (!std::isnan(forwardY[i])) sp[i].yMm = forwardY[i];
+        strikeX[i] = sp[i].xMm;
+      }
+      lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
+    }
+    const double shift = refPad[2].x;
+    for (IntervalConstraint c : lc) {
+      if (c.note >= 0 && chordOf[c.note] >= 0 && replaced[chordOf[c.note]]) continue;
+      c.lo -= shift;
+      c.hi -= shift;
+      xs.push_back(c);
+    }
+    if (cfg.keepHeld) keepHeldPass(false, xs);
     w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec), settle);
     // The hand faces the keyboard square (within yawFreeDeg) at every other chord and note.
     if (!yawAt.empty()) {

@@ -1053,15 +1053,28 @@ TEST(Motion, AHandThatCannotKeepEveryHeldKeyKeepsThoseItCan) {
 // wrist's moves there, shortly before the notes, not across the whole time between: turning
 // early, while the wrist still stood where the held keys were struck, took them from their
 // fingers (G#4 was down 34 of 256 frames, E4 22 of 205).
+const std::vector<std::array<double, 4>> kChopinMelodyOverInnerVoice = {
+    {59, 0.571433, 0.996433, 1}, {66, 0.571433, 0.996433, 4}, {56, 1.000005, 1.425005, 1},
+    {64, 1.000005, 2.710720, 3}, {68, 1.000005, 3.139292, 5}, {59, 1.428576, 1.853577, 2},
+    {56, 1.857148, 2.282148, 1}, {59, 2.285720, 2.710720, 2}, {56, 2.714292, 3.139292, 1}};
 TEST(Motion, TheHandTurnsWithTheWristsMoveNotAcrossAHeldChord) {
-  const auto [m, r] = planNotes(Hand::Right, {
-      {59, 0.571433, 0.996433, 1}, {66, 0.571433, 0.996433, 4}, {56, 1.000005, 1.425005, 1},
-      {64, 1.000005, 2.710720, 3}, {68, 1.000005, 3.139292, 5}, {59, 1.428576, 1.853577, 2},
-      {56, 1.857148, 2.282148, 1}, {59, 2.285720, 2.710720, 2}, {56, 2.714292, 3.139292, 1}});
+  const auto [m, r] = planNotes(Hand::Right, kChopinMelodyOverInnerVoice);
   expectPlayedCleanly(r);
   int frames = 0;
   for (double t : m.frameTimes) frames += t >= 1.0 && t < 3.139;
   EXPECT_GE(framesPressed(m, Hand::Right, 5, 68, 0.5, 1.0, 3.139), 0.33 * frames);
+}
+
+// The same passage: with the thumb on G#3 the hand holds the melody's G#4, an octave on black
+// keys, only further in over the keys (the thumb at its key's front), as a chord of those two
+// keys is played. The depth path goes there for the thumb's notes, and G#4 stays down to its end
+// (before, 99 of 256 frames: it came up at the second G#3).
+TEST(Motion, AHeldKeyTheHandReachesOnlyFurtherInKeepsTheHandThere) {
+  const auto [m, r] = planNotes(Hand::Right, kChopinMelodyOverInnerVoice);
+  expectPlayedCleanly(r);
+  int frames = 0;
+  for (double t : m.frameTimes) frames += t >= 1.0 && t < 3.139;
+  EXPECT_GE(framesPressed(m, Hand::Right, 5, 68, 0.5, 1.0, 3.139), 0.95 * frames);
 }
 
 // menuet.mid (piano-midi.de), 85.8 to 88.2 s (shifted by 85.3 s), left hand: Bb3-D4 held with 4
