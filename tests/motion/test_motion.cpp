@@ -458,6 +458,14 @@ int framesPressed(const Motion& m, Hand side, int f, int pitch, double share,
   return n;
 }
 
+// The share of the frames from t0 to before t1 in which finger f holds key `pitch` down (at
+// least half its travel).
+double shareHeldDown(const Motion& m, Hand side, int f, int pitch, double t0, double t1) {
+  int frames = 0;
+  for (double t : m.frameTimes) frames += t >= t0 && t < t1;
+  return frames ? static_cast<double>(framesPressed(m, side, f, pitch, 0.5, t0, t1)) / frames : 0.0;
+}
+
 Note note(int pitch, Hand hand, double on, double off) {
   Note n;
   n.pitch = pitch;
@@ -1060,9 +1068,7 @@ const std::vector<std::array<double, 4>> kChopinMelodyOverInnerVoice = {
 TEST(Motion, TheHandTurnsWithTheWristsMoveNotAcrossAHeldChord) {
   const auto [m, r] = planNotes(Hand::Right, kChopinMelodyOverInnerVoice);
   expectPlayedCleanly(r);
-  int frames = 0;
-  for (double t : m.frameTimes) frames += t >= 1.0 && t < 3.139;
-  EXPECT_GE(framesPressed(m, Hand::Right, 5, 68, 0.5, 1.0, 3.139), 0.33 * frames);
+  EXPECT_GE(shareHeldDown(m, Hand::Right, 5, 68, 1.0, 3.139), 0.33);
 }
 
 // The same passage: with the thumb on G#3 the hand holds the melody's G#4, an octave on black
@@ -1072,9 +1078,7 @@ TEST(Motion, TheHandTurnsWithTheWristsMoveNotAcrossAHeldChord) {
 TEST(Motion, AHeldKeyTheHandReachesOnlyFurtherInKeepsTheHandThere) {
   const auto [m, r] = planNotes(Hand::Right, kChopinMelodyOverInnerVoice);
   expectPlayedCleanly(r);
-  int frames = 0;
-  for (double t : m.frameTimes) frames += t >= 1.0 && t < 3.139;
-  EXPECT_GE(framesPressed(m, Hand::Right, 5, 68, 0.5, 1.0, 3.139), 0.95 * frames);
+  EXPECT_GE(shareHeldDown(m, Hand::Right, 5, 68, 1.0, 3.139), 0.95);
 }
 
 // menuet.mid (piano-midi.de), 85.8 to 88.2 s (shifted by 85.3 s), left hand: Bb3-D4 held with 4
@@ -1087,9 +1091,7 @@ TEST(Motion, AHandTurnsFurtherToKeepAHeldKeyItReachesNoOtherWay) {
       {69, 0.914365, 1.279640, 1}, {69, 1.279640, 1.655815, 1}, {64, 1.655815, 2.043613, 2},
       {64, 2.043613, 2.819208, 2}, {34, 2.819208, 5.261408, 5}, {41, 2.819208, 5.261408, 2}});
   expectPlayedCleanly(r);
-  int frames = 0;
-  for (double t : m.frameTimes) frames += t >= 0.534 && t < 2.819;
-  EXPECT_GE(framesPressed(m, Hand::Left, 4, 58, 0.5, 0.534, 2.819), 0.28 * frames);
+  EXPECT_GE(shareHeldDown(m, Hand::Left, 4, 58, 0.534, 2.819), 0.28);
 }
 
 // Prelude (piano-midi.de), 165 s, right hand: the middle finger lets go of Eb5 as the hand leaves
