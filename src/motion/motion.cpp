@@ -826,7 +826,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // earlier key of it held as it strikes the next (see keepHeld below).
     std::vector<int> splitRoll(piece.notes.size(), -1);
     std::vector<IntervalConstraint> xs, yawAt, forwardAt;
-    heldLow.clear();
     // The pressed pad targets of notes ns (the first `struck` pressed pressFraction deep, the
     // rest held keys, a little deeper than holdPressFraction), the wrist height that probes
     // them, the mean wrist x of their reference postures, and their earliest release.
@@ -847,6 +846,16 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         pr.offMin = std::min(pr.offMin, piece.notes[i].offsetSec);
       }
       return pr;
+    };
+    // A strike point's depth (y) with the hand further in by `forward` mm: the thumb at its key's
+    // front (a stretched thumb swings back toward the player), the other fingers deeper on their
+    // keys with the wrist, short of the key's back.
+    auto keyFrontMm = [&](int i) {
+      const KeyGeometry& key = kb.key(piece.notes[i].pitch);
+      return key.depthFrontMm + (key.black ? 4.0 : 8.0);
+    };
+    auto furtherInY = [&](int i, double y, double forward) {
+      return fing[i] == 1 ? std::min(y, keyFrontMm(i)) : std::min(y + forward, kb.key(piece.notes[i].pitch).depthBackMm - 3.0);
     };
     for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
       std::vector<int> cn;
@@ -874,12 +883,10 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       std::vector<glm::dvec3> ideal = targets;
       auto shiftTargets = [&](int variant) {
         for (std::size_t k = 0; k < cn.size(); ++k) {
-          const KeyGeometry& key = kb.key(piece.notes[cn[k]].pitch);
-          const double front = key.depthFrontMm + (key.black ? 4.0 : 8.0);
+          const int i = cn[k];
           double y = ideal[k].y;
-          if (fing[cn[k]] == 1) y = std::min(y, front);
-          else if (variant >= 2) y = std::max(std::min(y, front), y - 15.0 * (variant - 1));
-          else if (forward > 0.0) y = std::min(y + forward, key.depthBackMm - 3.0);
+          if (fing[i] != 1 && variant >= 2) y = std::max(std::min(y, keyFrontMm(i)), y - 15.0 * (variant - 1));
+          else if (fing[i] == 1 || forward > 0.0) y = furtherInY(i, y, forward);
           targets[k].y = y;
         }
       };
@@ -998,9 +1005,9 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // keepHeldMinSec longer), where the ranges so far have no common part: where the inverse
     // kinematics reaches the new notes and the held keys together (level, turned 8 degrees
     // either way, then 10 and 20 mm lower, then turned 16 degrees), the wrist keeps within that
-    // range until the first of them ends, turned as found, and no higher than found. The per-finger reach model alone would let the held keys
-    // go. The held keys are reached at their strike points, a little deeper than they may be
-    // held (holdPressFraction).
+    // range until the first of them ends, turned as found, and no higher than found. The
+    // per-finger reach model alone would let the held keys go. The held keys are reached at their
+    // strike points, a little deeper than they may be held (holdPressFraction).
     // Where the hand reaches them together only further in over the keys (as a wide chord may,
     // above), a first pass over the ranges before the depth path is made again (probe) puts the
     // path further in there, and the new notes' strike points deeper on their keys.
@@ -1105,11 +1112,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
               forward = 20.0 * (1 + attempt / 20);
               drop = 10.0 * (attempt / 5 % 4);
               p.yawDeg = kForwardYaws[attempt % 5];
-              for (std::size_t k = 0; k < own; ++k) {
-                const KeyGeometry& key = kb.key(piece.notes[all[k]].pitch);
-                pr.targets[k].y = fing[all[k]] == 1 ? std::min(ideal[k].y, key.depthFrontMm + (key.black ? 4.0 : 8.0))
-                                                    : std::min(ideal[k].y + forward, key.depthBackMm - 3.0);
-              }
+              for (std::size_t k = 0; k < own; ++k) pr.targets[k].y = furtherInY(all[k], ideal[k].y, forward);
               if (firstReaching(pr.x0, reaches)) found = true;
             }
             if (!found) forward = 0.0, pr.targets = ideal;
@@ -1136,14 +1139,20 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         heldLow.push_back({on, std::max(on, pr.offMin), -std::numeric_limits<double>::infinity(), pr.zProbe - drop, all.front()});
       }
     };
-    if (cfg.keepHeld) {
-      std::vector<IntervalConstraint> ranges = xs;
+    // The per-finger reach model's lateral ranges (lc) of the notes not in a chord reached whole,
+    // as wrist positions, added to `to`.
+    auto addLateral = [&](std::vector<IntervalConstraint>& to) {
+      const double shift = refPad[2].x;
       for (IntervalConstraint c : lc) {
         if (c.note >= 0 && chordOf[c.note] >= 0 && replaced[chordOf[c.note]]) continue;
-        c.lo -= refPad[2].x;
-        c.hi -= refPad[2].x;
-        ranges.push_back(c);
+        c.lo -= shift;
+        c.hi -= shift;
+        to.push_back(c);
       }
+    };
+    if (cfg.keepHeld) {
+      std::vector<IntervalConstraint> ranges = xs;
+      addLateral(ranges);
       keepHeldPass(true, ranges);
     }
     // Chords played with the hand further in: the depth path passes there, and the strike
@@ -1164,13 +1173,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       }
       lc = lateralConstraints(piece, fing, side, kb, lat, strikeX);
     }
-    const double shift = refPad[2].x;
-    for (IntervalConstraint c : lc) {
-      if (c.note >= 0 && chordOf[c.note] >= 0 && replaced[chordOf[c.note]]) continue;
-      c.lo -= shift;
-      c.hi -= shift;
-      xs.push_back(c);
-    }
+    addLateral(xs);
     if (cfg.keepHeld) keepHeldPass(false, xs);
     w.x = ContainedSpline(earlyRelease(std::move(xs), cfg, cfg.leapComfortMmPerSec), settle);
     // The hand faces the keyboard square (within yawFreeDeg) at every other chord and note.
