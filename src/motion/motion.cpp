@@ -1183,6 +1183,23 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
         if (!turned[ci]) yawAt.push_back({rolls[ci].onsetSec, rolls[ci].onsetSec, -cfg.yawFreeDeg, cfg.yawFreeDeg, -1});
       }
+      // A turn sets off with the wrist's move toward it, not before (at most kTurnMinSec before
+      // the chord it serves): where the wrist stays over held keys until shortly before the
+      // chord, a hand turned early over them would take them from their fingers.
+      constexpr double kTurnMinSec = 0.03;
+      std::vector<IntervalConstraint> byStart = yawAt;
+      std::stable_sort(byStart.begin(), byStart.end(),
+                       [](const IntervalConstraint& a, const IntervalConstraint& b) { return a.t0 < b.t0; });
+      const std::vector<double>& knots = w.x.knotTimes();
+      for (std::size_t k = 1; k < byStart.size(); ++k) {
+        const IntervalConstraint& c = byStart[k];
+        const IntervalConstraint& before = byStart[k - 1];
+        if (c.note < 0) continue;  // facing square: no turn to time
+        const auto it = std::lower_bound(knots.begin(), knots.end(), c.t0 - 1e-9);
+        if (it == knots.begin()) continue;
+        const double departs = std::min(*std::prev(it), c.t0 - kTurnMinSec);
+        if (departs > before.t1 + 1e-6) yawAt.push_back({departs, departs, before.lo, before.hi, -1});
+      }
       w.yaw = ContainedSpline(earlyRelease(std::move(yawAt), cfg), SettleOptions{cfg.settleSec, cfg.yawSettleDegPerSec});
     }
   }
@@ -1503,7 +1520,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             last = now;
             continue;
           }
-          // The first moment it no longer holds, to a few milliseconds.
+            // The first moment it no longer holds, to a few milliseconds.
           double lo = lastT, hi = t;
           while (hi - lo > 0.004) {
             const double mid = 0.5 * (lo + hi);

@@ -1094,6 +1094,20 @@ TEST(Motion, AHandTurnsFurtherToKeepAHeldKeyItReachesNoOtherWay) {
   EXPECT_GE(shareHeldDown(m, Hand::Left, 4, 58, 0.534, 2.819), 0.28);
 }
 
+// Children's Corner no. 1 (piano-midi.de), 65.7 to 71.5 s (shifted by 65 s), right hand:
+// F#3, Bb3, C4 and Eb4 struck one after another with 2-3-4-5 and all held to the end. The hand
+// holds all four only turned 16 degrees, about 40 mm further up the keys; the wrist stays over C4 until
+// shortly before Eb4. Turned a tenth of a second early, over the wrist still there, the hand
+// took Bb3 and C4 from their fingers (down 65 of 667 and 29 of 631 frames).
+TEST(Motion, AHandTurnsOnlyAsItsWristMovesOn) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {54, 0.663879, 6.522265, 2}, {58, 0.963969, 6.522265, 3}, {60, 1.262566, 6.522265, 4},
+      {63, 1.561162, 6.522265, 5}});
+  expectPlayedCleanly(r);
+  EXPECT_GE(shareHeldDown(m, Hand::Right, 3, 58, 0.964, 6.522), 0.95);
+  EXPECT_GE(shareHeldDown(m, Hand::Right, 4, 60, 1.263, 6.522), 0.95);
+}
+
 // Prelude (piano-midi.de), 165 s, right hand: the middle finger lets go of Eb5 as the hand leaves
 // for the line below and swings back toward the thumb across the ring finger coming down on Ab4.
 // Turned away from the ring finger in full it meets the index, which is free too: the index is
