@@ -801,6 +801,59 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       tight.push_back(c);
     }
     depthRanges = std::move(tight);
+    // A chord struck while keys of earlier chords are held on (keepHeldMinSec past its onset, by
+    // fingers it does not use, within a comfortable span of its keys), whose ranges miss where
+    // the wrist now holds those keys, strikes where its keys meet that instead, anywhere on
+    // them: else the path would move to its fingers' ideals and take the held keys from their
+    // fingers (a thumb on a white key's front under a little finger held at a black key's front).
+    std::vector<int> chordAt(depthRanges.size(), -1);  // the chord each constraint starts at
+    for (std::size_t k = 0, ci = 0; k < depthRanges.size(); ++k) {
+      while (ci + 1 < chords.size() && chords[ci].onsetSec < depthRanges[k].t0 - 1e-9) ++ci;
+      if (ci < chords.size() && std::abs(chords[ci].onsetSec - depthRanges[k].t0) < 1e-9) chordAt[k] = static_cast<int>(ci);
+    }
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < depthRanges.size(); ++k) {
+      IntervalConstraint& c = depthRanges[k];
+      if (chordAt[k] < 0) continue;
+      const Chord& chord = chords[static_cast<std::size_t>(chordAt[k])];
+      const double until = c.t0 + cfg.keepHeldMinSec;
+      unsigned used = 0;
+      for (int i : chord.notes) used |= 1u << fing[i];
+      // Where the wrist holds the earlier keys still down then (their holds' common part).
+      double keepLo = -kInf, keepHi = kInf;
+      bool held = false;
+      for (std::size_t h = 0; h < k; ++h) {
+        const IntervalConstraint& e = depthRanges[h];
+        if (e.t1 <= e.t0 || e.t0 >= c.t0 - 1e-9 || e.t1 <= until + 1e-9 || chordAt[h] < 0) continue;
+        bool freed = false;  // a finger of the hold strikes in this chord: its key is let go
+        for (int n : chords[static_cast<std::size_t>(chordAt[h])].notes) {
+          freed |= fing[n] != 0 && piece.notes[n].offsetSec >= e.t1 - 1e-6 && (used & (1u << fing[n]));
+        }
+        if (freed) continue;
+        keepLo = std::max(keepLo, e.lo), keepHi = std::min(keepHi, e.hi), held = true;
+      }
+      if (!held || keepLo > keepHi || (c.lo <= keepHi && c.hi >= keepLo)) continue;
+      bool comfortable = true;
+      for (int hn : notes) {
+        const Note& h = piece.notes[hn];
+        if (fing[hn] == 0 || h.onsetSec >= c.t0 - 1e-9 || h.offsetSec <= until || (used & (1u << fing[hn]))) continue;
+        for (int i : chord.notes) {
+          if (fing[i] == 0) continue;
+          const int a = std::min(fing[i], fing[hn]) - 1, b = std::max(fing[i], fing[hn]) - 1;
+          comfortable &= std::abs(kb.key(piece.notes[i].pitch).lateralMm - kb.key(h.pitch).lateralMm) <= hand.spanComfortMm[a][b];
+        }
+      }
+      if (!comfortable) continue;
+      double lo = keepLo, hi = keepHi;
+      for (int i : chord.notes) {
+        if (fing[i] == 0) continue;
+        const KeyGeometry& key = kb.key(piece.notes[i].pitch);
+        const double pf = padForward[fing[i] - 1];
+        lo = std::max(lo, key.depthFrontMm + kStrikeEdgeMm - pf);
+        hi = std::min(hi, key.depthBackMm - kStrikeEdgeMm - pf);
+      }
+      if (lo <= hi) c.lo = lo, c.hi = hi;
+    }
     w.y = ContainedSpline(earlyRelease(depthRanges, cfg), settle);
     sp = strikePoints(piece, fing, side, kb, w.y, padForward, fingerGap);
   }
@@ -1520,7 +1573,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
             last = now;
             continue;
           }
-            // The first moment it no longer holds, to a few milliseconds.
+          // The first moment it no longer holds, to a few milliseconds.
           double lo = lastT, hi = t;
           while (hi - lo > 0.004) {
             const double mid = 0.5 * (lo + hi);

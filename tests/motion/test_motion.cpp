@@ -1108,6 +1108,21 @@ TEST(Motion, AHandTurnsOnlyAsItsWristMovesOn) {
   EXPECT_GE(shareHeldDown(m, Hand::Right, 4, 60, 1.263, 6.522), 0.95);
 }
 
+// Chopin op. 10 no. 3 (ASAP score), 2.57 to 5.14 s (shifted by 1.9 s), right hand: A3-Eb4-F#4
+// struck with 1-4-5, then B3, A3, B3, A3 with 2 and 1 under Eb4 and F#4 held on. The chord
+// strikes F#4 at its black key's front; the thumb's A3 near its ideal, at the white key's front,
+// would take the wrist 5 mm back and F#4 from the little finger (down 95 of 257 frames). The
+// inner voice strikes where the wrist holds the chord instead.
+TEST(Motion, NotesStruckUnderHeldKeysStrikeWhereTheWristHoldsThem) {
+  const auto [m, r] = planNotes(Hand::Right, {
+      {57, 0.671431, 1.096431, 1}, {63, 0.671431, 3.239290, 4}, {66, 0.671431, 2.810718, 5},
+      {59, 1.100002, 1.525003, 2}, {57, 1.528574, 1.953574, 1}, {59, 1.957146, 2.382146, 2},
+      {57, 2.385717, 2.810718, 1}, {59, 2.814289, 3.239290, 1}, {68, 2.814289, 3.239290, 5},
+      {57, 3.242861, 3.667861, 1}, {63, 3.242861, 4.096433, 3}, {68, 3.242861, 3.667861, 5}});
+  expectPlayedCleanly(r);
+  EXPECT_GE(shareHeldDown(m, Hand::Right, 5, 66, 0.672, 2.810), 0.95);
+}
+
 // Prelude (piano-midi.de), 165 s, right hand: the middle finger lets go of Eb5 as the hand leaves
 // for the line below and swings back toward the thumb across the ring finger coming down on Ab4.
 // Turned away from the ring finger in full it meets the index, which is free too: the index is
