@@ -812,19 +812,28 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       if (ci < chords.size() && std::abs(chords[ci].onsetSec - depthRanges[k].t0) < 1e-9) chordAt[k] = static_cast<int>(ci);
     }
     constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<std::size_t> holds;  // earlier chords' holds not yet over, in start order
+    std::vector<int> byOnset(notes.begin(), notes.end()), sounding;  // struck before, not yet released
+    std::stable_sort(byOnset.begin(), byOnset.end(), [&](int a, int b) { return piece.notes[a].onsetSec < piece.notes[b].onsetSec; });
+    std::size_t nextNote = 0;
     for (std::size_t k = 0; k < depthRanges.size(); ++k) {
       IntervalConstraint& c = depthRanges[k];
       if (chordAt[k] < 0) continue;
       const Chord& chord = chords[static_cast<std::size_t>(chordAt[k])];
       const double until = c.t0 + cfg.keepHeldMinSec;
+      std::erase_if(holds, [&](std::size_t h) { return depthRanges[h].t1 <= until + 1e-9; });
+      for (; nextNote < byOnset.size() && piece.notes[byOnset[nextNote]].onsetSec < c.t0 - 1e-9; ++nextNote) {
+        sounding.push_back(byOnset[nextNote]);
+      }
+      std::erase_if(sounding, [&](int n) { return piece.notes[n].offsetSec <= until; });
       unsigned used = 0;
       for (int i : chord.notes) used |= 1u << fing[i];
       // Where the wrist holds the earlier keys still down then (their holds' common part).
       double keepLo = -kInf, keepHi = kInf;
       bool held = false;
-      for (std::size_t h = 0; h < k; ++h) {
+      for (std::size_t h : holds) {
         const IntervalConstraint& e = depthRanges[h];
-        if (e.t1 <= e.t0 || e.t0 >= c.t0 - 1e-9 || e.t1 <= until + 1e-9 || chordAt[h] < 0) continue;
+        if (e.t0 >= c.t0 - 1e-9) continue;
         bool freed = false;  // a finger of the hold strikes in this chord: its key is let go
         for (int n : chords[static_cast<std::size_t>(chordAt[h])].notes) {
           freed |= fing[n] != 0 && piece.notes[n].offsetSec >= e.t1 - 1e-6 && (used & (1u << fing[n]));
@@ -832,15 +841,16 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
         if (freed) continue;
         keepLo = std::max(keepLo, e.lo), keepHi = std::min(keepHi, e.hi), held = true;
       }
+      if (c.t1 > c.t0) holds.push_back(k);
       if (!held || keepLo > keepHi || (c.lo <= keepHi && c.hi >= keepLo)) continue;
-      bool comfortable = true;
-      for (int hn : notes) {
-        const Note& h = piece.notes[hn];
-        if (fing[hn] == 0 || h.onsetSec >= c.t0 - 1e-9 || h.offsetSec <= until || (used & (1u << fing[hn]))) continue;
+      bool comfortable = true;  // the chord's keys within a comfortable span of each held key
+      for (int n : sounding) {
+        if (used & (1u << fing[n])) continue;
         for (int i : chord.notes) {
           if (fing[i] == 0) continue;
-          const int a = std::min(fing[i], fing[hn]) - 1, b = std::max(fing[i], fing[hn]) - 1;
-          comfortable &= std::abs(kb.key(piece.notes[i].pitch).lateralMm - kb.key(h.pitch).lateralMm) <= hand.spanComfortMm[a][b];
+          const int fa = std::min(fing[i], fing[n]) - 1, fb = std::max(fing[i], fing[n]) - 1;
+          comfortable &= std::abs(kb.key(piece.notes[i].pitch).lateralMm - kb.key(piece.notes[n].pitch).lateralMm) <=
+                         hand.spanComfortMm[fa][fb];
         }
       }
       if (!comfortable) continue;
