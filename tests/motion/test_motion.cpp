@@ -1096,9 +1096,9 @@ TEST(Motion, AHandTurnsFurtherToKeepAHeldKeyItReachesNoOtherWay) {
 
 // Children's Corner no. 1 (piano-midi.de), 65.7 to 71.5 s (shifted by 65 s), right hand:
 // F#3, Bb3, C4 and Eb4 struck one after another with 2-3-4-5 and all held to the end. The hand
-// holds all four only turned 16 degrees, about 40 mm further up the keys; the wrist stays over C4 until
-// shortly before Eb4. Turned a tenth of a second early, over the wrist still there, the hand
-// took Bb3 and C4 from their fingers (down 65 of 667 and 29 of 631 frames).
+// holds all four only turned 16 degrees, about 40 mm further up the keys; the wrist stays over
+// C4 until shortly before Eb4. Turned a tenth of a second early, over the wrist still there, the
+// hand took Bb3 and C4 from their fingers (down 65 of 667 and 29 of 631 frames).
 TEST(Motion, AHandTurnsOnlyAsItsWristMovesOn) {
   const auto [m, r] = planNotes(Hand::Right, {
       {54, 0.663879, 6.522265, 2}, {58, 0.963969, 6.522265, 3}, {60, 1.262566, 6.522265, 4},
