@@ -673,6 +673,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
   hm.used = !notes.empty();
   std::vector<int> fing(piece.notes.size(), 0);
   for (int i : notes) fing[i] = fingers[i];
+  std::vector<int> byOnset(notes.begin(), notes.end());  // the hand's notes by onset
+  std::stable_sort(byOnset.begin(), byOnset.end(), [&](int a, int b) { return piece.notes[a].onsetSec < piece.notes[b].onsetSec; });
 
   // Reference pads from the kinematics; the lateral model uses the same offsets.
   const std::array<glm::dvec3, kFingers> refPad = referencePadOffsets(hand, side);
@@ -806,6 +808,8 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     // the wrist now holds those keys, strikes where its keys meet that instead, anywhere on
     // them: else the path would move to its fingers' ideals and take the held keys from their
     // fingers (a thumb on a white key's front under a little finger held at a black key's front).
+    // (depthConstraints makes the same choice against the holds' wide ranges; only here, with the
+    // strike points known, are the holds as tight as the wrist keeps them.)
     std::vector<int> chordAt(depthRanges.size(), -1);  // the chord each constraint starts at
     for (std::size_t k = 0, ci = 0; k < depthRanges.size(); ++k) {
       while (ci + 1 < chords.size() && chords[ci].onsetSec < depthRanges[k].t0 - 1e-9) ++ci;
@@ -813,8 +817,7 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
     }
     constexpr double kInf = std::numeric_limits<double>::infinity();
     std::vector<std::size_t> holds;  // earlier chords' holds not yet over, in start order
-    std::vector<int> byOnset(notes.begin(), notes.end()), sounding;  // struck before, not yet released
-    std::stable_sort(byOnset.begin(), byOnset.end(), [&](int a, int b) { return piece.notes[a].onsetSec < piece.notes[b].onsetSec; });
+    std::vector<int> sounding;  // struck before, not yet released
     std::size_t nextNote = 0;
     for (std::size_t k = 0; k < depthRanges.size(); ++k) {
       IntervalConstraint& c = depthRanges[k];
@@ -1094,10 +1097,6 @@ void planHand(const Piece& piece, std::span<const int> fingers, Hand side, const
       }
       std::vector<int> live;  // notes struck before the current chord, not yet released
       std::size_t next = 0;
-      std::vector<int> byOnset(notes.begin(), notes.end());
-      std::stable_sort(byOnset.begin(), byOnset.end(), [&](int a, int b) {
-        return piece.notes[a].onsetSec < piece.notes[b].onsetSec;
-      });
       for (std::size_t ci = 0; ci < rolls.size(); ++ci) {
         const double on = rolls[ci].onsetSec;
         for (; next < byOnset.size() && piece.notes[byOnset[next]].onsetSec < on - kChordWindowSec; ++next) {
